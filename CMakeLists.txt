@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.22)
+project(hfdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HFDEM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(HFDEM_BUILD_TESTS "Build the test suite" ON)
+option(HFDEM_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(OpenMP REQUIRED)
+
+# The program lands at build/hfdem (README and scripts rely on it).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_compile_options(-Wall -Wextra -Werror -Wpedantic)
+if(HFDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/hfdem/version.hpp @ONLY)
+
+file(GLOB_RECURSE HFDEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(hfdem_lib STATIC ${HFDEM_SOURCES})
+target_include_directories(hfdem_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(hfdem_lib PUBLIC tomlplusplus::tomlplusplus fmt::fmt Eigen3::Eigen
+                                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+
+add_executable(hfdem apps/hfdem.cpp)
+target_link_libraries(hfdem PRIVATE hfdem_lib CLI11::CLI11)
+
+if(HFDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HFDEM_BUILD_BENCH AND NOT HFDEM_SANITIZE)
+  add_subdirectory(bench)
+endif()

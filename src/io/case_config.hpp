@@ -1,0 +1,61 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "model/material.hpp"
+#include "packing/packing.hpp"
+
+namespace hfdem {
+
+enum class ScenarioKind { ucs, brazilian };
+const char* scenario_name(ScenarioKind kind);
+
+// Scenario loading (section 12 tests): platens move at a constant strain rate.
+struct LoadingConfig {
+    double strain_rate = 0.05;          // 1/s, platen closing speed / specimen height
+    double max_strain = 0.02;           // stop when the axial strain reaches this
+    double stop_fraction_of_peak = 0.7; // stop once the stress has fallen below this x peak
+    double elastic_fit_low = 0.1;       // E and nu from the secant between these fractions
+    double elastic_fit_high = 0.5;      //   of the peak stress (pre-peak branch)
+};
+
+struct TimeConfig {
+    double safety_factor = 0.8;         // applied to the automatic stable step
+    std::optional<double> time_step;    // s; user override, must be <= the stable step
+    double density_scaling = 1.0;       // mass scaling factor (quasi-static tests only)
+};
+
+struct OutputConfig {
+    std::int64_t interval_steps = 1000; // timeseries row every N steps
+};
+
+struct NumericsConfig {
+    double neighbour_skin_fraction = 0.5; // Verlet skin as a fraction of r_min
+    double servo_gain_fraction = 0.5;     // servo: fraction of the stiffness-limited gain
+};
+
+// Everything a case file says, in SI units (converted once at load).
+struct CaseConfig {
+    std::string source_file;
+    ScenarioKind scenario = ScenarioKind::ucs;
+    std::string title;
+    PackingParameters packing;
+    RockMaterial rock;
+    WallMaterial wall;
+    DampingParameters damping;
+    LoadingConfig loading;
+    TimeConfig time;
+    OutputConfig output;
+    NumericsConfig numerics;
+};
+
+// Loads and validates a case file. Throws InputError listing every problem of the
+// file (file, line, key, value, what was expected); unknown keys name the nearest
+// valid key.
+CaseConfig load_case_file(const std::string& path);
+// Same, from text; `file_name` is used in the messages.
+CaseConfig parse_case_text(const std::string& text, const std::string& file_name);
+
+} // namespace hfdem

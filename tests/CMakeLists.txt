@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tier "unit": hand-derived expectations, milliseconds each.
+file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(hfdem_unit_tests ${UNIT_TEST_SOURCES})
+target_link_libraries(hfdem_unit_tests PRIVATE hfdem_lib GTest::gtest_main)
+target_compile_definitions(hfdem_unit_tests PRIVATE HFDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                    HFDEM_BINARY="$<TARGET_FILE:hfdem>")
+add_dependencies(hfdem_unit_tests hfdem)
+gtest_discover_tests(hfdem_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Tier "validation": analytic solutions, conservation laws, small scenarios; seconds each.
+file(GLOB VALIDATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
+if(VALIDATION_TEST_SOURCES)
+  add_executable(hfdem_validation_tests ${VALIDATION_TEST_SOURCES})
+  target_link_libraries(hfdem_validation_tests PRIVATE hfdem_lib GTest::gtest_main)
+  target_compile_definitions(hfdem_validation_tests PRIVATE HFDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                            HFDEM_BINARY="$<TARGET_FILE:hfdem>")
+  add_dependencies(hfdem_validation_tests hfdem)
+  gtest_discover_tests(hfdem_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+endif()
