@@ -4,14 +4,14 @@ namespace hfdem {
 
 // Micro-parameters of the rock (spec Table 1), SI units.
 struct RockMaterial {
-    double density = 2620.0;            // rho, kg/m^3
-    double young_modulus = 66e9;        // E_p, Pa (E4)
-    double stiffness_ratio = 0.55;      // alpha = k_s / k_n (E4)
-    double friction = 0.5;              // mu_p = tan(phi_p) of unbonded contacts (section 4)
-    double poisson_ratio = 0.25;        // nu_p, enters the wall law only
-    double tensile_strength = 15.8e6;   // sigma_c, Pa (E9)
-    double shear_strength = 157.5e6;    // tau_c, Pa (E10)
-    double thickness = 1.0;             // t, m
+    double density = 2620.0;          // rho, kg/m^3
+    double young_modulus = 66e9;      // E_p, Pa (E4)
+    double stiffness_ratio = 0.55;    // alpha = k_s / k_n (E4)
+    double friction = 0.5;            // mu_p = tan(phi_p) of unbonded contacts (section 4)
+    double poisson_ratio = 0.25;      // nu_p, enters the wall law only
+    double tensile_strength = 15.8e6; // sigma_c, Pa (E9)
+    double shear_strength = 157.5e6;  // tau_c, Pa (E10)
+    double thickness = 1.0;           // t, m
 };
 
 // The rigid confining walls / platens (section 4, wall law).

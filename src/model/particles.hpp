@@ -1,9 +1,9 @@
 #pragma once
 
+#include "core/vec2.hpp"
+
 #include <cstddef>
 #include <vector>
-
-#include "core/vec2.hpp"
 
 namespace hfdem {
 

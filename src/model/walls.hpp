@@ -1,10 +1,10 @@
 #pragma once
 
+#include "core/vec2.hpp"
+
 #include <array>
 #include <cstdint>
 #include <vector>
-
-#include "core/vec2.hpp"
 
 namespace hfdem {
 

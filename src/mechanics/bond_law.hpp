@@ -1,0 +1,41 @@
+#pragma once
+
+#include "mechanics/pair_force.hpp"
+#include "model/bonds.hpp"
+#include "model/material.hpp"
+
+namespace hfdem {
+
+// Spring constants of a pair from beam theory (E1-E4) and its dashpots (E13).
+struct PairSprings {
+    double length;               // L = r_i + r_j (E1)
+    double width;                // D = 4 r_i r_j / (r_i + r_j) (E2)
+    double normal_stiffness;     // k_n = E_p D t / L
+    double shear_stiffness;      // k_s = alpha k_n
+    double rotational_stiffness; // k_theta = E_p I / L, I = t D^3 / 12
+    double normal_damping;       // C_n = beta 2 sqrt(m_ij k_n), m_ij = 2 m_i m_j / (m_i + m_j)
+    double shear_damping;        // C_s = C_n sqrt(k_s / k_n)
+};
+
+PairSprings pair_springs(double radius_i, double radius_j, double mass_i, double mass_j,
+                         const RockMaterial& rock, const DampingParameters& damping);
+
+// A bond between i and j at centre distance `distance` (its rest distance L0).
+Bond make_bond(int i, int j, double distance, const PairSprings& springs);
+
+// The bond law of spec section 2, one explicit step: updates the spring state of
+// `bond` (F_n total form, F_s and M_theta incremental over dt with the lagged
+// velocities) and returns spring + dashpot forces with the conventions of section 2.
+PairForce evaluate_bond(Bond& bond, const PairKinematics& k, double dt);
+
+// Stresses on the bond's cross-section (E8), spring forces only.
+struct BondStress {
+    double normal; // sigma, compression positive
+    double shear;  // tau
+};
+inline BondStress bond_stress(const Bond& bond, double thickness) {
+    const double area = bond.width * thickness;
+    return {bond.normal_force / area, bond.shear_force / area};
+}
+
+} // namespace hfdem

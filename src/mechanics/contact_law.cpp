@@ -1,0 +1,74 @@
+#include "mechanics/contact_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hfdem {
+
+namespace {
+// Normal and shear force of a linear frictional contact given its overlap and
+// relative velocities; updates the history in `c`.
+struct ContactForces {
+    double normal;
+    double shear;
+};
+
+ContactForces frictional_forces(ContactSpringState& c, double overlap, double normal_velocity,
+                                double shear_velocity, double friction, double dt) {
+    c.normal_force = c.normal_stiffness * overlap;
+    // No tension: the total normal force (spring + dashpot) is never negative.
+    const double fn = std::max(0.0, c.normal_force - c.normal_damping * normal_velocity);
+    c.shear_force += c.shear_stiffness * shear_velocity * dt;
+    const double limit = friction * c.normal_force;
+    double fs;
+    if (std::abs(c.shear_force) >= limit) {
+        // Sliding: the spring force sits at the Coulomb limit, no shear dashpot.
+        c.shear_force = std::copysign(limit, c.shear_force);
+        fs = c.shear_force;
+    } else {
+        fs = c.shear_force + c.shear_damping * shear_velocity;
+    }
+    return {fn, fs};
+}
+} // namespace
+
+PairForce evaluate_contact(ContactSpringState c, const PairKinematics& k, double radius_i,
+                           double radius_j, double friction, double dt) {
+    const double overlap = radius_i + radius_j - k.distance;
+    if (overlap <= 0.0) {
+        c.shear_force = 0.0;
+        c.normal_force = 0.0;
+        return {};
+    }
+    const double lever_i = radius_i - 0.5 * overlap;
+    const double lever_j = radius_j - 0.5 * overlap;
+    const double shear_velocity = k.sliding_velocity - (lever_i * k.spin_i + lever_j * k.spin_j);
+    const auto f = frictional_forces(c, overlap, k.normal_velocity, shear_velocity, friction, dt);
+    PairForce out;
+    out.force_on_j = f.normal * k.normal - f.shear * perp(k.normal);
+    out.moment_i = lever_i * f.shear;
+    out.moment_j = lever_j * f.shear;
+    return out;
+}
+
+PairForce evaluate_wall_contact(ContactSpringState c, double overlap, Vec2 normal,
+                                Vec2 relative_velocity, double spin, double radius, double friction,
+                                double dt) {
+    if (overlap <= 0.0) {
+        c.shear_force = 0.0;
+        c.normal_force = 0.0;
+        return {};
+    }
+    // The wall plays particle i (at rest, infinitely heavy), the particle plays j:
+    // n points from the wall to the particle; the contact point is on the wall.
+    const double lever = radius - overlap;
+    const double shear_velocity = dot(relative_velocity, perp(normal)) - lever * spin;
+    const double normal_velocity = dot(relative_velocity, normal);
+    const auto f = frictional_forces(c, overlap, normal_velocity, shear_velocity, friction, dt);
+    PairForce out;
+    out.force_on_j = f.normal * normal - f.shear * perp(normal);
+    out.moment_j = lever * f.shear;
+    return out;
+}
+
+} // namespace hfdem

@@ -1,0 +1,440 @@
+#include "simulation/simulation.hpp"
+
+#include "core/constants.hpp"
+#include "mechanics/bond_law.hpp"
+#include "mechanics/contact_law.hpp"
+#include "mechanics/stable_time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+
+namespace hfdem {
+
+namespace {
+double wall_sign(WallSide side) {
+    return (side == WallSide::left || side == WallSide::bottom) ? 1.0 : -1.0;
+}
+
+// Springs of a particle against a wall: the mirror half-bond of section 4,
+// L = r, D = 2r, k_n = E* (2 r t) / r, k_s = alpha k_n, m_ij = 2 m_i.
+WallContact make_wall_contact(int particle, WallSide side, double mass,
+                              const MechanicsParameters& p) {
+    const double e_star =
+        1.0 / ((1.0 - p.rock.poisson_ratio * p.rock.poisson_ratio) / p.rock.young_modulus +
+               (1.0 - p.wall.poisson_ratio * p.wall.poisson_ratio) / p.wall.young_modulus);
+    WallContact c;
+    c.particle = particle;
+    c.side = side;
+    c.normal_stiffness = 2.0 * e_star * p.rock.thickness;
+    c.shear_stiffness = p.rock.stiffness_ratio * c.normal_stiffness;
+    c.normal_damping = p.damping.beta * 2.0 * std::sqrt(2.0 * mass * c.normal_stiffness);
+    c.shear_damping = c.normal_damping * std::sqrt(p.rock.stiffness_ratio);
+    return c;
+}
+} // namespace
+
+Simulation::Simulation(Particles particles, Walls walls, MechanicsParameters parameters)
+    : particles_(std::move(particles)), walls_(walls), parameters_(parameters) {
+    bonded_offsets_.assign(particles_.size() + 1, 0);
+}
+
+void Simulation::bond_touching_pairs(double tolerance) {
+    std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+    grid_.find_pairs(particles_.position, particles_.radius, tolerance, pairs);
+    bonds_.clear();
+    bonds_.reserve(pairs.size());
+    for (auto [i, j] : pairs) {
+        const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+        const auto springs =
+            pair_springs(particles_.radius[a], particles_.radius[b], particles_.mass[a],
+                         particles_.mass[b], parameters_.rock, parameters_.damping);
+        bonds_.push_back(
+            make_bond(i, j, norm(particles_.position[b] - particles_.position[a]), springs));
+    }
+    bond_incidence_.build(particles_.size(), bonds_);
+    bond_forces_.assign(bonds_.size(), PairForce{});
+
+    // Sorted partner lists: pairs is sorted by (i, j), so each i's partners j > i come
+    // in order; add the mirrored entries and sort each row.
+    const std::size_t n = particles_.size();
+    bonded_offsets_.assign(n + 1, 0);
+    for (const auto& b : bonds_) {
+        ++bonded_offsets_[static_cast<std::size_t>(b.i) + 1];
+        ++bonded_offsets_[static_cast<std::size_t>(b.j) + 1];
+    }
+    for (std::size_t k = 0; k < n; ++k)
+        bonded_offsets_[k + 1] += bonded_offsets_[k];
+    bonded_partners_.resize(static_cast<std::size_t>(bonded_offsets_[n]));
+    std::vector<std::int32_t> cursor(bonded_offsets_.begin(), bonded_offsets_.end() - 1);
+    for (const auto& b : bonds_) {
+        bonded_partners_[static_cast<std::size_t>(cursor[static_cast<std::size_t>(b.i)]++)] = b.j;
+        bonded_partners_[static_cast<std::size_t>(cursor[static_cast<std::size_t>(b.j)]++)] = b.i;
+    }
+    for (std::size_t k = 0; k < n; ++k)
+        std::sort(bonded_partners_.begin() + bonded_offsets_[k],
+                  bonded_partners_.begin() + bonded_offsets_[k + 1]);
+    neighbours_stale_ = true;
+}
+
+double Simulation::stable_time_step() {
+    if (neighbours_stale_)
+        rebuild_neighbours();
+    std::vector<CouplingStiffness> couplings;
+    couplings.reserve(bonds_.size() + contacts_.size() + wall_contacts_.size());
+    for (const auto& b : bonds_) {
+        const double half = 0.5 * b.rest_distance;
+        couplings.push_back({b.i, b.j, b.normal_stiffness, b.shear_stiffness,
+                             b.intact ? b.rotational_stiffness : 0.0, b.normal_damping,
+                             b.shear_damping, half, half});
+    }
+    // Candidate contacts are counted as if touching: the step must hold when they close.
+    for (const auto& c : contacts_)
+        couplings.push_back({c.i, c.j, c.normal_stiffness, c.shear_stiffness, 0.0, c.normal_damping,
+                             c.shear_damping, particles_.radius[static_cast<std::size_t>(c.i)],
+                             particles_.radius[static_cast<std::size_t>(c.j)]});
+    for (const auto& w : wall_contacts_)
+        couplings.push_back({w.particle, -1, w.normal_stiffness, w.shear_stiffness, 0.0,
+                             w.normal_damping, w.shear_damping,
+                             particles_.radius[static_cast<std::size_t>(w.particle)], 0.0});
+    return hfdem::stable_time_step(particles_, couplings);
+}
+
+void Simulation::run(std::int64_t steps) {
+    for (std::int64_t k = 0; k < steps; ++k)
+        step();
+}
+
+void Simulation::step() {
+    update_neighbours_if_needed();
+    compute_bond_forces();
+    compute_contact_forces();
+    compute_wall_forces();
+    gather_forces();
+    integrate_particles();
+    move_walls();
+    record_broken_bonds();
+    time_ += dt_;
+    ++step_;
+}
+
+void Simulation::update_neighbours_if_needed() {
+    if (!neighbours_stale_) {
+        const double half_skin = 0.5 * parameters_.neighbour_skin;
+        for (int k = 0; k < 4; ++k)
+            if (walls_.wall[static_cast<std::size_t>(k)].active &&
+                std::abs(walls_.wall[static_cast<std::size_t>(k)].position -
+                         wall_position_at_rebuild_[static_cast<std::size_t>(k)]) > half_skin)
+                neighbours_stale_ = true;
+    }
+    if (neighbours_stale_)
+        rebuild_neighbours();
+}
+
+void Simulation::rebuild_neighbours() {
+    ++rebuilds_;
+    const std::size_t n = particles_.size();
+    grid_.find_pairs(particles_.position, particles_.radius, parameters_.neighbour_skin,
+                     candidate_pairs_);
+
+    // New contact list, sorted by (i, j); carry the history of pairs already listed.
+    Contacts previous;
+    previous.swap(contacts_);
+    contacts_.reserve(candidate_pairs_.size());
+    std::size_t old = 0;
+    for (auto [i, j] : candidate_pairs_) {
+        const auto row_begin =
+            bonded_partners_.begin() + bonded_offsets_[static_cast<std::size_t>(i)];
+        const auto row_end =
+            bonded_partners_.begin() + bonded_offsets_[static_cast<std::size_t>(i) + 1];
+        if (std::binary_search(row_begin, row_end, j))
+            continue; // bonded (or once bonded): the bond record carries the pair
+        while (old < previous.size() &&
+               std::make_pair(previous[old].i, previous[old].j) < std::make_pair(i, j))
+            ++old;
+        if (old < previous.size() && previous[old].i == i && previous[old].j == j) {
+            contacts_.push_back(previous[old]);
+            continue;
+        }
+        const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+        const auto springs =
+            pair_springs(particles_.radius[a], particles_.radius[b], particles_.mass[a],
+                         particles_.mass[b], parameters_.rock, parameters_.damping);
+        Contact c;
+        c.i = i;
+        c.j = j;
+        c.normal_stiffness = springs.normal_stiffness;
+        c.shear_stiffness = springs.shear_stiffness;
+        c.normal_damping = springs.normal_damping;
+        c.shear_damping = springs.shear_damping;
+        c.width = springs.width;
+        contacts_.push_back(c);
+    }
+    contact_incidence_.build(n, contacts_);
+    contact_forces_.resize(contacts_.size());
+
+    // Wall candidates, sorted by (particle, side), history carried the same way.
+    WallContacts previous_walls;
+    previous_walls.swap(wall_contacts_);
+    std::size_t old_wall = 0;
+    for (std::size_t p = 0; p < n; ++p) {
+        for (WallSide side : all_wall_sides) {
+            const Wall& wall = walls_[side];
+            if (!wall.active)
+                continue;
+            if (distance_from_wall(side, wall, particles_.position[p]) >=
+                particles_.radius[p] + parameters_.neighbour_skin)
+                continue;
+            const auto key = std::make_pair(static_cast<std::int32_t>(p), static_cast<int>(side));
+            while (old_wall < previous_walls.size() &&
+                   std::make_pair(previous_walls[old_wall].particle,
+                                  static_cast<int>(previous_walls[old_wall].side)) < key)
+                ++old_wall;
+            if (old_wall < previous_walls.size() &&
+                previous_walls[old_wall].particle == key.first &&
+                previous_walls[old_wall].side == side) {
+                wall_contacts_.push_back(previous_walls[old_wall]);
+                continue;
+            }
+            wall_contacts_.push_back(
+                make_wall_contact(static_cast<int>(p), side, particles_.mass[p], parameters_));
+        }
+    }
+    wall_contact_forces_.resize(wall_contacts_.size());
+
+    position_at_rebuild_ = particles_.position;
+    wall_position_at_rebuild_.resize(4);
+    for (std::size_t k = 0; k < 4; ++k)
+        wall_position_at_rebuild_[k] = walls_.wall[k].position;
+    neighbours_stale_ = false;
+}
+
+void Simulation::compute_bond_forces() {
+    const auto thread_count = static_cast<std::size_t>(omp_get_max_threads());
+    if (broken_by_thread_.size() != thread_count)
+        broken_by_thread_.assign(thread_count, {});
+    const BondStrength strength{parameters_.rock.tensile_strength, parameters_.rock.shear_strength};
+    const double t = parameters_.rock.thickness;
+    const double friction = parameters_.rock.friction;
+    const auto count = static_cast<std::int64_t>(bonds_.size());
+    const Particles& P = particles_;
+#pragma omp parallel
+    {
+        auto& broken = broken_by_thread_[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+        for (std::int64_t k = 0; k < count; ++k) {
+            Bond& bond = bonds_[static_cast<std::size_t>(k)];
+            const auto i = static_cast<std::size_t>(bond.i), j = static_cast<std::size_t>(bond.j);
+            const PairKinematics kin = pair_kinematics(P.position[i], P.position[j], P.velocity[i],
+                                                       P.velocity[j], P.spin[i], P.spin[j]);
+            PairForce& out = bond_forces_[static_cast<std::size_t>(k)];
+            if (!bond.intact) {
+                // A broken bond is an unbonded frictional contact of the same pair.
+                out = evaluate_contact({bond.normal_stiffness, bond.shear_stiffness,
+                                        bond.normal_damping, bond.shear_damping, bond.shear_force,
+                                        bond.normal_force},
+                                       kin, P.radius[i], P.radius[j], friction, dt_);
+                continue;
+            }
+            out = evaluate_bond(bond, kin, dt_);
+            const BondStress stress = bond_stress(bond, t);
+            if (failure_criterion(stress.normal, stress.shear, strength)) {
+                // Broken at this evaluation: no force this step, the record keeps the
+                // spring forces at failure for the crack catalogue.
+                bond.intact = false;
+                out = PairForce{};
+                broken.push_back(static_cast<std::int32_t>(k));
+            }
+        }
+    }
+}
+
+void Simulation::compute_contact_forces() {
+    const double friction = parameters_.rock.friction;
+    const auto count = static_cast<std::int64_t>(contacts_.size());
+    const Particles& P = particles_;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < count; ++k) {
+        Contact& c = contacts_[static_cast<std::size_t>(k)];
+        const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+        const Vec2 delta = P.position[j] - P.position[i];
+        const double reach = P.radius[i] + P.radius[j];
+        if (norm_squared(delta) >= reach * reach) {
+            c.shear_force = 0.0;
+            c.normal_force = 0.0;
+            contact_forces_[static_cast<std::size_t>(k)] = PairForce{};
+            continue;
+        }
+        const PairKinematics kin = pair_kinematics(P.position[i], P.position[j], P.velocity[i],
+                                                   P.velocity[j], P.spin[i], P.spin[j]);
+        contact_forces_[static_cast<std::size_t>(k)] =
+            evaluate_contact({c.normal_stiffness, c.shear_stiffness, c.normal_damping,
+                              c.shear_damping, c.shear_force, c.normal_force},
+                             kin, P.radius[i], P.radius[j], friction, dt_);
+    }
+}
+
+void Simulation::compute_wall_forces() {
+    for (auto& wall : walls_.wall) {
+        wall.normal_force = 0.0;
+        wall.shear_force = 0.0;
+    }
+    const double friction = parameters_.wall.friction;
+    for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+        WallContact& c = wall_contacts_[k];
+        const auto p = static_cast<std::size_t>(c.particle);
+        Wall& wall = walls_[c.side];
+        const Vec2 normal = inward_normal(c.side);
+        const double overlap =
+            particles_.radius[p] - distance_from_wall(c.side, wall, particles_.position[p]);
+        const Vec2 wall_velocity = wall.inward_velocity * normal;
+        const PairForce f =
+            evaluate_wall_contact({c.normal_stiffness, c.shear_stiffness, c.normal_damping,
+                                   c.shear_damping, c.shear_force, c.normal_force},
+                                  overlap, normal, particles_.velocity[p] - wall_velocity,
+                                  particles_.spin[p], particles_.radius[p], friction, dt_);
+        wall_contact_forces_[k] = f;
+        wall.normal_force += dot(f.force_on_j, normal);
+        wall.shear_force += dot(f.force_on_j, perp(normal));
+    }
+}
+
+void Simulation::gather_forces() {
+    const auto n = static_cast<std::int64_t>(particles_.size());
+    Particles& P = particles_;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t p = 0; p < n; ++p) {
+        Vec2 force{};
+        double moment = 0.0;
+        const auto add = [&](const Incidence& table, const std::vector<PairForce>& forces) {
+            for (std::int32_t q = table.offsets[static_cast<std::size_t>(p)];
+                 q < table.offsets[static_cast<std::size_t>(p) + 1]; ++q) {
+                const std::int32_t entry = table.entries[static_cast<std::size_t>(q)];
+                const PairForce& f = forces[static_cast<std::size_t>(entry >> 1)];
+                if (entry & 1) {
+                    force += f.force_on_j;
+                    moment += f.moment_j;
+                } else {
+                    force -= f.force_on_j;
+                    moment += f.moment_i;
+                }
+            }
+        };
+        add(bond_incidence_, bond_forces_);
+        add(contact_incidence_, contact_forces_);
+        P.force[static_cast<std::size_t>(p)] = force;
+        P.moment[static_cast<std::size_t>(p)] = moment;
+    }
+    // Wall contacts are few (the specimen's perimeter): add them in list order.
+    for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+        const auto p = static_cast<std::size_t>(wall_contacts_[k].particle);
+        P.force[p] += wall_contact_forces_[k].force_on_j;
+        P.moment[p] += wall_contact_forces_[k].moment_j;
+    }
+}
+
+void Simulation::integrate_particles() {
+    // Leapfrog (central difference): the velocities are those of the half step, and
+    // the dashpots above used the lagged ones v(n - 1/2).
+    const auto n = static_cast<std::int64_t>(particles_.size());
+    Particles& P = particles_;
+    const double dt = dt_;
+    const double limit = 0.25 * parameters_.neighbour_skin * parameters_.neighbour_skin;
+    double max_drift = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_drift)
+    for (std::int64_t q = 0; q < n; ++q) {
+        const auto p = static_cast<std::size_t>(q);
+        P.velocity[p] += (dt / P.mass[p]) * P.force[p];
+        P.spin[p] += dt * P.moment[p] / P.inertia[p];
+        P.position[p] += dt * P.velocity[p];
+        P.rotation[p] += dt * P.spin[p];
+        max_drift = std::max(max_drift, norm_squared(P.position[p] - position_at_rebuild_[p]));
+    }
+    if (max_drift > limit)
+        neighbours_stale_ = true;
+}
+
+void Simulation::move_walls() {
+    const double t = parameters_.rock.thickness;
+    for (WallSide side : all_wall_sides) {
+        Wall& wall = walls_[side];
+        if (!wall.active || wall.control == WallControl::fixed)
+            continue;
+        if (wall.control == WallControl::servo) {
+            double stiffness = 0.0;
+            for (const auto& c : wall_contacts_)
+                if (c.side == side && c.normal_force > 0.0)
+                    stiffness += c.normal_stiffness;
+            wall.inward_velocity =
+                servo_inward_velocity(wall.target_stress, wall_stress(side), stiffness,
+                                      wall_length(side), t, dt_, parameters_.servo);
+        }
+        wall.position += wall_sign(side) * wall.inward_velocity * dt_;
+    }
+}
+
+void Simulation::record_broken_bonds() {
+    const double t = parameters_.rock.thickness;
+    for (auto& broken : broken_by_thread_) {
+        for (std::int32_t k : broken) {
+            Bond& bond = bonds_[static_cast<std::size_t>(k)];
+            const auto i = static_cast<std::size_t>(bond.i), j = static_cast<std::size_t>(bond.j);
+            const BondStress stress = bond_stress(bond, t);
+            const Vec2 delta = particles_.position[j] - particles_.position[i];
+            const double ri = particles_.radius[i], rj = particles_.radius[j];
+            Crack crack;
+            crack.step = step_;
+            crack.time = time_;
+            crack.position = particles_.position[i] + (ri / (ri + rj)) * delta;
+            double angle = std::atan2(delta.y, delta.x) + 0.5 * pi;
+            angle = std::fmod(angle + 2.0 * pi, pi);
+            crack.orientation = angle;
+            crack.length = bond.width;
+            crack.criterion = *failure_criterion(
+                stress.normal, stress.shear,
+                {parameters_.rock.tensile_strength, parameters_.rock.shear_strength});
+            crack.mode = classify_crack(stress.normal, stress.shear);
+            crack.normal_stress = stress.normal;
+            crack.shear_stress = stress.shear;
+            crack.energy = crack_energy(bond.normal_force, bond.shear_force, bond.normal_stiffness,
+                                        bond.shear_stiffness);
+            crack.particle_i = bond.i;
+            crack.particle_j = bond.j;
+            crack.bond = k;
+            cracks_.push_back(crack);
+            // From now on the record is a frictional contact with fresh history.
+            bond.shear_force = 0.0;
+            bond.normal_force = 0.0;
+            bond.moment = 0.0;
+        }
+        broken.clear();
+    }
+}
+
+std::size_t Simulation::intact_bond_count() const {
+    return static_cast<std::size_t>(
+        std::count_if(bonds_.begin(), bonds_.end(), [](const Bond& b) { return b.intact; }));
+}
+
+double Simulation::kinetic_energy() const {
+    double energy = 0.0;
+    for (std::size_t p = 0; p < particles_.size(); ++p)
+        energy += 0.5 * particles_.mass[p] * norm_squared(particles_.velocity[p]) +
+                  0.5 * particles_.inertia[p] * particles_.spin[p] * particles_.spin[p];
+    return energy;
+}
+
+double Simulation::wall_length(WallSide side) const {
+    const bool vertical = side == WallSide::left || side == WallSide::right;
+    const Wall& a = walls_[vertical ? WallSide::bottom : WallSide::left];
+    const Wall& b = walls_[vertical ? WallSide::top : WallSide::right];
+    if (a.active && b.active)
+        return b.position - a.position;
+    return walls_[side].length;
+}
+
+double Simulation::wall_stress(WallSide side) const {
+    return walls_[side].normal_force / (wall_length(side) * parameters_.rock.thickness);
+}
+
+} // namespace hfdem

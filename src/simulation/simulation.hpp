@@ -1,0 +1,109 @@
+#pragma once
+
+#include "fracture/crack.hpp"
+#include "mechanics/incidence.hpp"
+#include "mechanics/neighbour_grid.hpp"
+#include "mechanics/pair_force.hpp"
+#include "mechanics/servo.hpp"
+#include "model/bonds.hpp"
+#include "model/contacts.hpp"
+#include "model/material.hpp"
+#include "model/particles.hpp"
+#include "model/walls.hpp"
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace hfdem {
+
+struct MechanicsParameters {
+    RockMaterial rock;
+    WallMaterial wall;
+    DampingParameters damping;
+    double neighbour_skin = 0.25e-3; // m: pairs closer than r_i + r_j + skin are candidates
+    ServoParameters servo;
+};
+
+// The engine: owns the mechanical state and runs the named stages of a time step.
+class Simulation {
+  public:
+    Simulation(Particles particles, Walls walls, MechanicsParameters parameters);
+
+    // Bonds every pair whose gap is below `tolerance` (spec section 2). Call once.
+    void bond_touching_pairs(double tolerance);
+
+    // Largest stable step for the current bonds and contacts, no safety factor.
+    double stable_time_step();
+    void set_time_step(double dt) { dt_ = dt; }
+    double time_step() const { return dt_; }
+
+    void step();
+    void run(std::int64_t steps);
+
+    Particles& particles() { return particles_; }
+    const Particles& particles() const { return particles_; }
+    const Bonds& bonds() const { return bonds_; }
+    Bonds& bonds() { return bonds_; }
+    const Contacts& contacts() const { return contacts_; }
+    const WallContacts& wall_contacts() const { return wall_contacts_; }
+    Walls& walls() { return walls_; }
+    const Walls& walls() const { return walls_; }
+    const CrackCatalogue& cracks() const { return cracks_; }
+    const MechanicsParameters& parameters() const { return parameters_; }
+
+    double time() const { return time_; }
+    std::int64_t step_count() const { return step_; }
+    std::int64_t neighbour_rebuilds() const { return rebuilds_; }
+    std::size_t intact_bond_count() const;
+    double kinetic_energy() const;
+    // Mean normal stress on a wall: normal force / (length x t), compression positive.
+    double wall_stress(WallSide side) const;
+    // Length of a wall's contact face: the distance between the walls across it when
+    // those are active, otherwise Wall::length.
+    double wall_length(WallSide side) const;
+
+  private:
+    // The stages of one step, in order.
+    void update_neighbours_if_needed();
+    void compute_bond_forces();
+    void compute_contact_forces();
+    void compute_wall_forces();
+    void gather_forces();
+    void integrate_particles();
+    void move_walls();
+    void record_broken_bonds();
+
+    void rebuild_neighbours();
+
+    Particles particles_;
+    Walls walls_;
+    MechanicsParameters parameters_;
+    Bonds bonds_;
+    Contacts contacts_;
+    WallContacts wall_contacts_;
+    CrackCatalogue cracks_;
+
+    std::vector<PairForce> bond_forces_;
+    std::vector<PairForce> contact_forces_;
+    std::vector<PairForce> wall_contact_forces_;
+    Incidence bond_incidence_;
+    Incidence contact_incidence_;
+    // Sorted bonded partners of every particle (CSR): such pairs never become contacts.
+    std::vector<std::int32_t> bonded_offsets_;
+    std::vector<std::int32_t> bonded_partners_;
+
+    NeighbourGrid grid_;
+    std::vector<std::pair<std::int32_t, std::int32_t>> candidate_pairs_;
+    std::vector<Vec2> position_at_rebuild_;
+    std::vector<double> wall_position_at_rebuild_;
+    bool neighbours_stale_ = true;
+    std::vector<std::vector<std::int32_t>> broken_by_thread_;
+
+    double dt_ = 0.0;
+    double time_ = 0.0;
+    std::int64_t step_ = 0;
+    std::int64_t rebuilds_ = 0;
+};
+
+} // namespace hfdem
