@@ -1,0 +1,51 @@
+#pragma once
+
+#include "io/case_config.hpp"
+#include "scenarios/scenario_result.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hfdem {
+
+// One sample of a platen test (UCS or Brazilian).
+struct PlatenSample {
+    std::int64_t step = 0;
+    double time = 0.0;
+    double axial_strain = 0.0;   // platen closure / initial height, compression positive
+    double lateral_strain = 0.0; // width change / initial width, expansion positive
+    double platen_force = 0.0;   // mean of the two platens' normal forces, N
+    double axial_stress = 0.0;   // platen force / (initial width x t), Pa
+    std::int64_t cracks_tensile = 0;
+    std::int64_t cracks_shear = 0;
+    double kinetic_energy = 0.0;
+    std::int64_t intact_bonds = 0;
+};
+
+// A specimen squeezed between a fixed bottom platen and a top platen moving down at
+// strain_rate x height, with no side walls; it stops once the stress has fallen below
+// stop_fraction_of_peak x peak after the peak, or at max_strain.
+struct PlatenTestRun {
+    std::vector<PlatenSample> samples;
+    std::size_t peak_index = 0;
+    std::string stop_reason;
+    ScenarioResult result; // summary holds the common keys; the caller adds its own
+};
+
+PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& options);
+
+// Secant slope between the first pre-peak crossings of low x peak and high x peak:
+// returns {d stress / d axial strain, d lateral strain / d axial strain}.
+struct ElasticFit {
+    double young_modulus = 0.0;
+    double poisson_ratio = 0.0;
+    bool valid = false;
+};
+ElasticFit fit_elastic(const std::vector<PlatenSample>& samples, std::size_t peak_index,
+                       double low_fraction, double high_fraction);
+
+ScenarioResult run_ucs(const CaseConfig& config, const RunOptions& options);
+ScenarioResult run_brazilian(const CaseConfig& config, const RunOptions& options);
+
+} // namespace hfdem

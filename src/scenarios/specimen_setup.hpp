@@ -1,0 +1,24 @@
+#pragma once
+
+#include "io/case_config.hpp"
+#include "packing/packing.hpp"
+#include "simulation/simulation.hpp"
+
+#include <memory>
+
+namespace hfdem {
+
+// A packed, bonded specimen inside its walls, with the time step chosen.
+struct Specimen {
+    Packing packing;
+    std::unique_ptr<Simulation> simulation;
+    double stable_time_step = 0.0; // automatic estimate, before the safety factor
+};
+
+// Packs the specimen of the case (spec section 7), turns the disks into particles
+// (masses times the density-scaling factor), places the walls at the specimen's
+// outline (`active` walls only), bonds every touching pair and sets the time step:
+// the user's, which must not exceed the stable one, or safety_factor x stable.
+Specimen build_specimen(const CaseConfig& config, const std::array<bool, 4>& active_walls);
+
+} // namespace hfdem
