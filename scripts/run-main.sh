@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Builds hfdem (Release) and runs the quickstart case into out/quickstart.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j "$(nproc)" --target hfdem
+./build/hfdem run examples/quickstart.toml --out out/quickstart --overwrite --threads "$(nproc)"
