@@ -1,9 +1,9 @@
 #pragma once
 
+#include "core/vec2.hpp"
+
 #include <cstdint>
 #include <vector>
-
-#include "core/vec2.hpp"
 
 namespace hfdem {
 
@@ -32,6 +32,14 @@ struct PackingParameters {
 // Where a particle came from in the recipe of spec section 7.
 enum class PackingRole : std::uint8_t { edge = 0, borehole_ring = 1, interior = 2 };
 
+// What the recipe did, for reports (docs/packing.md).
+struct PackingStatistics {
+    int interior_as_drawn = 0; // fill disks placed at their drawn radius
+    int interior_shrunk = 0;   // fill disks placed at a smaller, max-fit radius
+    int chains_closed = 0;     // edge chains whose last disk closes tangent to the next
+    int chains_with_gap = 0;   // edge chains that end with a gap left to the fill
+};
+
 struct Packing {
     std::vector<Vec2> centres;
     std::vector<double> radii;
@@ -39,9 +47,25 @@ struct Packing {
     // Porosity of the specimen: 1 - (disk area) / (outline area - borehole area).
     double porosity = 0.0;
     double borehole_ring_radius = 0.0; // radius of the ring's equal disks (0: no borehole)
+    int borehole_ring_count = 0;       // number of disks in the ring (0: no borehole)
+    PackingStatistics statistics;
 };
 
-// Constructive packing of spec section 7: deterministic for a seed.
+// The borehole ring of spec section 7 step 2: `count` equal disks of `radius`
+// whose centres lie on a circle of radius hole_radius + radius, so that the hole
+// (radius hole_radius) is the ring's inner envelope and consecutive disks are
+// exactly tangent: sin(pi / count) = radius / (hole_radius + radius). Of all
+// counts >= 3, the one whose radius is closest to (radius_min + radius_max) / 2.
+// Throws std::invalid_argument when that radius lies outside [radius_min, radius_max].
+struct BoreholeRing {
+    int count = 0;
+    double radius = 0.0;
+};
+BoreholeRing choose_borehole_ring(double hole_radius, double radius_min, double radius_max);
+
+// Constructive packing of spec section 7 ("disk-first with max-fit", see
+// docs/packing.md): deterministic for a seed. Throws std::invalid_argument on
+// parameters that cannot give a specimen.
 Packing pack_specimen(const PackingParameters& parameters);
 
 } // namespace hfdem
