@@ -1,0 +1,113 @@
+// The command line as a user meets it: exit codes, messages, files written.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Outcome {
+    int exit_code;
+    std::string output;
+};
+
+Outcome run_hfdem(const std::string& arguments) {
+    const std::string command = std::string(HFDEM_BINARY) + " " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::string output;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe))
+        output += buffer;
+    const int status = pclose(pipe);
+    return {WEXITSTATUS(status), output};
+}
+
+fs::path scratch(const std::string& name) {
+    fs::path dir = fs::temp_directory_path() / ("hfdem-cli-" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+void write(const fs::path& path, const std::string& text) {
+    std::ofstream(path) << text;
+}
+
+const char* tiny_ucs = R"(scenario = "ucs"
+[specimen]
+outline = "rectangle"
+width_mm = 12.0
+height_mm = 24.0
+radius_min_mm = 0.5
+radius_max_mm = 1.0
+[time]
+density_scaling = 100.0
+[loading]
+strain_rate_per_s = 3.0
+[output]
+interval_steps = 100
+)";
+} // namespace
+
+TEST(Cli, VersionPrintsTheVersion) {
+    const Outcome o = run_hfdem("--version");
+    EXPECT_EQ(o.exit_code, 0);
+    EXPECT_NE(o.output.find("hfdem 0."), std::string::npos);
+}
+
+TEST(Cli, CheckRefusesAnUnknownKeyWithExitCode2) {
+    const fs::path dir = scratch("check");
+    write(dir / "bad.toml", std::string(tiny_ucs) + "[rock]\nyoung_modulus_gp = 60\n");
+    const Outcome o = run_hfdem("check " + (dir / "bad.toml").string());
+    EXPECT_EQ(o.exit_code, 2);
+    EXPECT_NE(o.output.find("young_modulus_gp"), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find("young_modulus_gpa"), std::string::npos) << o.output;
+}
+
+TEST(Cli, BadInputWritesNothing) {
+    const fs::path dir = scratch("nothing");
+    write(dir / "bad.toml", "scenario = \"ucs\"\n");
+    const Outcome o =
+        run_hfdem("run " + (dir / "bad.toml").string() + " --out " + (dir / "out").string());
+    EXPECT_EQ(o.exit_code, 2);
+    EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(Cli, RunWritesTheReportAndRefusesANonEmptyDirectory) {
+    const fs::path dir = scratch("run");
+    write(dir / "case.toml", tiny_ucs);
+    const std::string args =
+        "run " + (dir / "case.toml").string() + " --quiet --out " + (dir / "out").string();
+    const Outcome o = run_hfdem(args);
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    for (const char* name :
+         {"summary.json", "timeseries.csv", "cracks.csv", "particles.csv", "bonds.csv"})
+        EXPECT_TRUE(fs::exists(dir / "out" / name)) << name;
+    nlohmann::json summary;
+    std::ifstream(dir / "out" / "summary.json") >> summary;
+    for (const char* key : {"scenario", "particles", "bonds", "porosity", "steps", "time_step_s",
+                            "simulated_time_s", "wall_time_s", "threads", "ucs_mpa",
+                            "young_modulus_gpa", "poisson_ratio", "cracks_tensile", "cracks_shear"})
+        EXPECT_TRUE(summary.contains(key)) << key;
+    EXPECT_EQ(summary["scenario"], "ucs");
+
+    const Outcome again = run_hfdem(args);
+    EXPECT_NE(again.exit_code, 0);
+    EXPECT_NE(again.output.find("not empty"), std::string::npos) << again.output;
+    EXPECT_EQ(run_hfdem(args + " --overwrite").exit_code, 0);
+}
+
+TEST(Cli, PackWritesTheSpecimen) {
+    const fs::path dir = scratch("pack");
+    write(dir / "case.toml", tiny_ucs);
+    const Outcome o =
+        run_hfdem("pack " + (dir / "case.toml").string() + " --out " + (dir / "out").string());
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    EXPECT_TRUE(fs::exists(dir / "out" / "particles.csv"));
+    EXPECT_NE(o.output.find("porosity"), std::string::npos);
+}

@@ -1,0 +1,84 @@
+// Small UCS and Brazilian tests: they must load to a peak, drop after it, and report
+// consistent figures. Mass scaling keeps them at a few seconds.
+#include "core/constants.hpp"
+#include "io/case_config.hpp"
+#include "scenarios/platen_test.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace hfdem;
+
+namespace {
+CaseConfig small_case(ScenarioKind kind) {
+    CaseConfig c;
+    c.scenario = kind;
+    c.source_file = "test";
+    if (kind == ScenarioKind::ucs) {
+        c.packing.shape.outline = SpecimenShape::Outline::rectangle;
+        c.packing.shape.width = 10e-3;
+        c.packing.shape.height = 20e-3;
+    } else {
+        c.packing.shape.outline = SpecimenShape::Outline::disc;
+        c.packing.shape.diameter = 14e-3;
+    }
+    c.packing.radius_min = 0.5e-3;
+    c.packing.radius_max = 1.0e-3;
+    c.packing.seed = 3;
+    c.rock.young_modulus = 84e9;
+    c.rock.stiffness_ratio = 0.7;
+    c.rock.tensile_strength = 21e6;
+    c.rock.shear_strength = 249e6;
+    c.time.density_scaling = 100.0;
+    c.loading.strain_rate = 2.0;
+    c.output.interval_steps = 100;
+    return c;
+}
+} // namespace
+
+TEST(PlatenScenarios, UcsReachesPeakThenDrops) {
+    const CaseConfig config = small_case(ScenarioKind::ucs);
+    const PlatenTestRun run = run_platen_test(config, RunOptions{1, true});
+    ASSERT_GT(run.samples.size(), 10u);
+    const double peak = run.samples[run.peak_index].axial_stress;
+    EXPECT_GT(peak, 20e6);   // a bonded rock, not loose sand
+    EXPECT_LT(peak, 2000e6); // and not a numerical blow-up
+    // Post-peak drop: the run stopped below 0.7 x peak after the peak.
+    EXPECT_LT(run.samples.back().axial_stress, config.loading.stop_fraction_of_peak * peak);
+    EXPECT_GT(run.samples.size(), run.peak_index + 1);
+    EXPECT_GT(run.samples.back().cracks_tensile + run.samples.back().cracks_shear, 0);
+    const ElasticFit fit = fit_elastic(run.samples, run.peak_index, 0.1, 0.5);
+    ASSERT_TRUE(fit.valid);
+    EXPECT_GT(fit.young_modulus, 5e9);
+    EXPECT_LT(fit.young_modulus, 200e9);
+    // No bound on nu here: five particles across, the edge-chain gauge is too coarse
+    // for a lateral strain (docs/validation.md gives nu of the calibration specimens).
+}
+
+TEST(PlatenScenarios, BrazilianReachesPeakThenDrops) {
+    const CaseConfig config = small_case(ScenarioKind::brazilian);
+    const ScenarioResult result = run_brazilian(config, RunOptions{1, true});
+    const double sigma_t = result.summary["tensile_strength_mpa"].get<double>();
+    EXPECT_GT(sigma_t, 1.0);
+    EXPECT_LT(sigma_t, 200.0);
+    // sigma_t = 2 F / (pi d t) with the peak force the summary reports.
+    const double force = result.summary["peak_platen_force_n"].get<double>();
+    EXPECT_NEAR(sigma_t, 2.0 * force / (pi * 14e-3 * 1.0) / 1e6, 1e-9 * sigma_t);
+    EXPECT_EQ(result.summary["stop_reason"].get<std::string>().rfind("stress fell", 0), 0u);
+}
+
+TEST(PlatenScenarios, ElasticFitOfALinearCurveIsExact) {
+    // A synthetic linear branch sigma = E eps, lateral = nu eps, then a drop.
+    std::vector<PlatenSample> samples;
+    for (int k = 0; k <= 100; ++k) {
+        PlatenSample s;
+        s.axial_strain = 1e-5 * k;
+        s.axial_stress = 70e9 * s.axial_strain;
+        s.lateral_strain = 0.25 * s.axial_strain;
+        samples.push_back(s);
+    }
+    samples.push_back({});
+    const ElasticFit fit = fit_elastic(samples, 100, 0.1, 0.5);
+    ASSERT_TRUE(fit.valid);
+    EXPECT_NEAR(fit.young_modulus, 70e9, 1e-6 * 70e9);
+    EXPECT_NEAR(fit.poisson_ratio, 0.25, 1e-9);
+}
