@@ -1,0 +1,700 @@
+#include "io/case_schema.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+namespace hfdem {
+
+// ---------------------------------------------------------------------------------
+// Small helpers
+// ---------------------------------------------------------------------------------
+
+std::string SchemaKey::table() const {
+    const auto dot = path.rfind('.');
+    return dot == std::string::npos ? std::string{} : path.substr(0, dot);
+}
+
+std::string SchemaKey::name() const {
+    const auto dot = path.rfind('.');
+    return dot == std::string::npos ? path : path.substr(dot + 1);
+}
+
+const SchemaKey* CaseSchema::find_key(std::string_view path) const {
+    for (const auto& key : keys)
+        if (key.path == path)
+            return &key;
+    return nullptr;
+}
+
+const SchemaTable* CaseSchema::find_table(std::string_view name) const {
+    for (const auto& table : tables)
+        if (table.name == name)
+            return &table;
+    return nullptr;
+}
+
+namespace {
+
+std::string chars_to_string(double value, int significant) {
+    std::array<char, 64> buffer{};
+    const auto result = significant > 0
+                            ? std::to_chars(buffer.data(), buffer.data() + buffer.size(), value,
+                                            std::chars_format::general, significant)
+                            : std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+    std::string text(buffer.data(), result.ptr);
+    // 1e-06 -> 1e-6, 1e+09 -> 1e9
+    const auto e = text.find('e');
+    if (e != std::string::npos) {
+        std::string mantissa = text.substr(0, e);
+        std::string exponent = text.substr(e + 1);
+        std::string sign;
+        if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) {
+            if (exponent[0] == '-')
+                sign = "-";
+            exponent.erase(0, 1);
+        }
+        exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+        text = mantissa + "e" + sign + exponent;
+    }
+    return text;
+}
+
+// A value in the unit of the file from its SI value. Units whose factor is 1/n for an
+// integer n (mm: 1/1000) divide/multiply by n, which keeps 0.5 mm -> 5e-4 m exact.
+double reciprocal_integer(double factor) {
+    const double r = 1.0 / factor;
+    const double n = std::round(r);
+    return std::abs(r - n) <= 1e-9 * n ? n : 0.0;
+}
+
+} // namespace
+
+double unit_to_si(double value, const Unit& unit) {
+    if (unit.to_si < 1.0) {
+        const double n = reciprocal_integer(unit.to_si);
+        if (n > 0.0)
+            return value / n;
+    }
+    return value * unit.to_si;
+}
+
+double unit_from_si(double value, const Unit& unit) {
+    if (unit.to_si < 1.0) {
+        const double n = reciprocal_integer(unit.to_si);
+        if (n > 0.0)
+            return value * n;
+    }
+    return value / unit.to_si;
+}
+
+std::string format_number(double value, int significant) {
+    return chars_to_string(value, significant);
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+    // Optimal string alignment: insertions, deletions, substitutions, transpositions.
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i)
+        d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        }
+    }
+    return d[a.size()][b.size()];
+}
+
+std::string describe_range(const SchemaKey& key) {
+    const auto number = [&](double v) {
+        return key.kind == ValueKind::integer ? std::to_string(static_cast<std::int64_t>(v))
+                                              : format_number(v);
+    };
+    if (key.lower && key.upper)
+        return number(key.lower->value) + (key.lower->inclusive ? " <= " : " < ") + "value" +
+               (key.upper->inclusive ? " <= " : " < ") + number(key.upper->value);
+    if (key.lower)
+        return std::string("value") + (key.lower->inclusive ? " >= " : " > ") +
+               number(key.lower->value);
+    if (key.upper)
+        return std::string("value") + (key.upper->inclusive ? " <= " : " < ") +
+               number(key.upper->value);
+    return {};
+}
+
+std::string describe_expected(const SchemaKey& key) {
+    const std::string unit =
+        key.unit.symbol.empty() ? std::string{} : " (" + std::string(key.unit.symbol) + ")";
+    switch (key.kind) {
+    case ValueKind::real:
+        return "a number" + unit;
+    case ValueKind::integer:
+        return "an integer" + unit;
+    case ValueKind::text:
+        return "a string";
+    case ValueKind::choice: {
+        std::string list;
+        for (std::size_t i = 0; i < key.choices.size(); ++i)
+            list += (i == 0                        ? ""
+                     : i + 1 == key.choices.size() ? " or "
+                                                   : ", ") +
+                    ("\"" + key.choices[i] + "\"");
+        return "one of " + list;
+    }
+    }
+    return {};
+}
+
+std::string describe_default(const SchemaKey& key) {
+    switch (key.presence.kind) {
+    case Presence::Kind::required:
+        return "required";
+    case Presence::Kind::when:
+        return "required when " + key.presence.key + " = \"" + key.presence.value +
+               "\", not allowed otherwise";
+    case Presence::Kind::optional:
+        break;
+    }
+    if (!key.presence.default_note.empty())
+        return key.presence.default_note;
+    const CaseConfig defaults;
+    const auto value = key.fetch(defaults);
+    if (!value)
+        return "unset";
+    if (const auto* real = std::get_if<double>(&*value))
+        return chars_to_string(unit_from_si(*real, key.unit), 12);
+    if (const auto* integer = std::get_if<std::int64_t>(&*value))
+        return std::to_string(*integer);
+    return "\"" + std::get<std::string>(*value) + "\"";
+}
+
+// ---------------------------------------------------------------------------------
+// Building rows
+// ---------------------------------------------------------------------------------
+
+namespace {
+
+namespace units {
+constexpr Unit none{"", 1.0};
+constexpr Unit mm{"mm", 1e-3};
+constexpr Unit m{"m", 1.0};
+constexpr Unit gpa{"GPa", 1e9};
+constexpr Unit mpa{"MPa", 1e6};
+constexpr Unit kg_per_m3{"kg/m^3", 1.0};
+constexpr Unit per_s{"1/s", 1.0};
+constexpr Unit s{"s", 1.0};
+constexpr Unit steps{"steps", 1.0};
+} // namespace units
+
+struct Range {
+    std::optional<Bound> lower;
+    std::optional<Bound> upper;
+};
+Bound gt(double v) {
+    return {v, false};
+}
+Bound ge(double v) {
+    return {v, true};
+}
+Bound lt(double v) {
+    return {v, false};
+}
+Bound le(double v) {
+    return {v, true};
+}
+Range positive() {
+    return {gt(0.0), {}};
+}
+Range non_negative() {
+    return {ge(0.0), {}};
+}
+
+Presence optional_key() {
+    return {};
+}
+Presence optional_key(std::string note) {
+    Presence p;
+    p.default_note = std::move(note);
+    return p;
+}
+Presence required_key() {
+    Presence p;
+    p.kind = Presence::Kind::required;
+    return p;
+}
+Presence required_when(std::string key, std::string value) {
+    Presence p;
+    p.kind = Presence::Kind::when;
+    p.key = std::move(key);
+    p.value = std::move(value);
+    return p;
+}
+
+void assign(double& field, const SchemaValue& v) {
+    field = std::get<double>(v);
+}
+void assign(std::optional<double>& field, const SchemaValue& v) {
+    field = std::get<double>(v);
+}
+void assign(std::int64_t& field, const SchemaValue& v) {
+    field = std::get<std::int64_t>(v);
+}
+void assign(std::uint64_t& field, const SchemaValue& v) {
+    field = static_cast<std::uint64_t>(std::get<std::int64_t>(v)); // the range keeps it >= 0
+}
+void assign(std::string& field, const SchemaValue& v) {
+    field = std::get<std::string>(v);
+}
+
+std::optional<SchemaValue> read(const double& field) {
+    return field;
+}
+std::optional<SchemaValue> read(const std::optional<double>& field) {
+    if (field)
+        return *field;
+    return std::nullopt;
+}
+std::optional<SchemaValue> read(const std::int64_t& field) {
+    return field;
+}
+std::optional<SchemaValue> read(const std::uint64_t& field) {
+    return static_cast<std::int64_t>(field);
+}
+std::optional<SchemaValue> read(const std::string& field) {
+    return field;
+}
+
+// `access` is a generic lambda returning a reference to the field, e.g.
+//   [](auto& c) -> auto& { return c.rock.density; }
+template <class Access>
+SchemaKey field_key(std::string path, ValueKind kind, Unit unit, Range range, Presence presence,
+                    std::string doc, Access access) {
+    SchemaKey key;
+    key.path = std::move(path);
+    key.kind = kind;
+    key.unit = unit;
+    key.lower = range.lower;
+    key.upper = range.upper;
+    key.presence = std::move(presence);
+    key.doc = std::move(doc);
+    key.store = [access](CaseConfig& c, const SchemaValue& v) { assign(access(c), v); };
+    key.fetch = [access](const CaseConfig& c) { return read(access(c)); };
+    return key;
+}
+
+template <class Access>
+SchemaKey real(std::string path, Unit unit, Range range, Presence presence, std::string doc,
+               Access access) {
+    return field_key(std::move(path), ValueKind::real, unit, range, std::move(presence),
+                     std::move(doc), access);
+}
+
+template <class Access>
+SchemaKey integer(std::string path, Unit unit, Range range, Presence presence, std::string doc,
+                  Access access) {
+    return field_key(std::move(path), ValueKind::integer, unit, range, std::move(presence),
+                     std::move(doc), access);
+}
+
+template <class Access>
+SchemaKey text(std::string path, Presence presence, std::string doc, Access access) {
+    return field_key(std::move(path), ValueKind::text, units::none, {}, std::move(presence),
+                     std::move(doc), access);
+}
+
+// A string naming one value of an enum.
+template <class Enum, class Access>
+SchemaKey choice(std::string path, std::vector<std::pair<std::string, Enum>> options,
+                 Presence presence, std::string doc, Access access) {
+    SchemaKey key;
+    key.path = std::move(path);
+    key.kind = ValueKind::choice;
+    key.presence = std::move(presence);
+    key.doc = std::move(doc);
+    for (const auto& option : options)
+        key.choices.push_back(option.first);
+    key.store = [access, options](CaseConfig& c, const SchemaValue& v) {
+        for (const auto& [name, value] : options)
+            if (name == std::get<std::string>(v))
+                access(c) = value;
+    };
+    key.fetch = [access, options](const CaseConfig& c) -> std::optional<SchemaValue> {
+        for (const auto& [name, value] : options)
+            if (value == access(c))
+                return name;
+        return std::nullopt;
+    };
+    return key;
+}
+
+const char* outline_name(SpecimenShape::Outline outline) {
+    return outline == SpecimenShape::Outline::disc ? "disc" : "rectangle";
+}
+
+// ---------------------------------------------------------------------------------
+// Consistency rules
+// ---------------------------------------------------------------------------------
+
+// Derived values (a tenth of a dimension) are rounded: 5.000000000000001 reads 5.
+std::string mm_text(double metres) {
+    return format_number(unit_from_si(metres, units::mm), 12);
+}
+
+// The smallest dimension of the outline (m), when the keys that give it are usable.
+std::optional<double> smallest_dimension(const RuleInput& in) {
+    const auto& shape = in.config.packing.shape;
+    if (shape.outline == SpecimenShape::Outline::disc) {
+        if (!in.usable("specimen.diameter_mm"))
+            return std::nullopt;
+        return shape.diameter;
+    }
+    if (!in.usable("specimen.width_mm") || !in.usable("specimen.height_mm"))
+        return std::nullopt;
+    return std::min(shape.width, shape.height);
+}
+
+std::vector<ConsistencyRule> make_rules() {
+    std::vector<ConsistencyRule> rules;
+    rules.push_back({{"scenario", "specimen.outline"},
+                     "`scenario = \"ucs\"` needs `specimen.outline = \"rectangle\"`; `scenario = "
+                     "\"brazilian\"` needs `specimen.outline = \"disc\"`.",
+                     [](const RuleInput& in) -> std::vector<RuleViolation> {
+                         const auto needed = in.config.scenario == ScenarioKind::brazilian
+                                                 ? SpecimenShape::Outline::disc
+                                                 : SpecimenShape::Outline::rectangle;
+                         if (in.config.packing.shape.outline == needed)
+                             return {};
+                         return {{"specimen.outline",
+                                  std::string("got \"") +
+                                      outline_name(in.config.packing.shape.outline) +
+                                      "\", expected \"" + outline_name(needed) + "\": scenario \"" +
+                                      scenario_name(in.config.scenario) + "\" needs a " +
+                                      outline_name(needed) + " specimen"}};
+                     }});
+    rules.push_back({{"specimen.radius_min_mm", "specimen.radius_max_mm"},
+                     "`specimen.radius_min_mm < specimen.radius_max_mm`.",
+                     [](const RuleInput& in) -> std::vector<RuleViolation> {
+                         const auto& p = in.config.packing;
+                         if (p.radius_min < p.radius_max)
+                             return {};
+                         return {
+                             {"specimen.radius_min_mm",
+                              "got radius_min_mm = " + mm_text(p.radius_min) +
+                                  ", expected it below radius_max_mm = " + mm_text(p.radius_max)}};
+                     }});
+    rules.push_back(
+        {{"specimen.outline", "specimen.radius_max_mm"},
+         "`specimen.radius_max_mm` is below a tenth of the smallest specimen dimension (the "
+         "smaller of width and height, or the diameter).",
+         [](const RuleInput& in) -> std::vector<RuleViolation> {
+             const auto smallest = smallest_dimension(in);
+             const double r_max = in.config.packing.radius_max;
+             if (!smallest || 10.0 * r_max < *smallest)
+                 return {};
+             return {{"specimen.radius_max_mm",
+                      "got " + mm_text(r_max) +
+                          ", expected less than a tenth of the smallest specimen dimension (" +
+                          mm_text(*smallest) + " mm), i.e. below " + mm_text(0.1 * *smallest) +
+                          " mm"}};
+         }});
+    rules.push_back(
+        {{"specimen.outline", "specimen.borehole_diameter_mm"},
+         "`specimen.borehole_diameter_mm` is below half the smallest specimen dimension.",
+         [](const RuleInput& in) -> std::vector<RuleViolation> {
+             const auto smallest = smallest_dimension(in);
+             const double borehole = in.config.packing.shape.borehole_diameter;
+             if (!smallest || 2.0 * borehole < *smallest)
+                 return {};
+             return {{"specimen.borehole_diameter_mm",
+                      "got " + mm_text(borehole) +
+                          ", expected less than half the smallest specimen dimension (" +
+                          mm_text(*smallest) + " mm), i.e. below " + mm_text(0.5 * *smallest) +
+                          " mm"}};
+         }});
+    rules.push_back(
+        {{"loading.elastic_fit_low", "loading.elastic_fit_high"},
+         "`loading.elastic_fit_low < loading.elastic_fit_high`.",
+         [](const RuleInput& in) -> std::vector<RuleViolation> {
+             const auto& l = in.config.loading;
+             if (l.elastic_fit_low < l.elastic_fit_high)
+                 return {};
+             return {{"loading.elastic_fit_low", "got " + format_number(l.elastic_fit_low) +
+                                                     ", expected it below elastic_fit_high = " +
+                                                     format_number(l.elastic_fit_high)}};
+         }});
+    return rules;
+}
+
+// ---------------------------------------------------------------------------------
+// The table
+// ---------------------------------------------------------------------------------
+
+CaseSchema make_schema() {
+    using units::gpa, units::mm, units::mpa, units::none;
+    CaseSchema s;
+
+    s.tables = {
+        {"", "Top level", "What to run."},
+        {"specimen", "[specimen]",
+         "The specimen outline and its constructive packing (spec section 7)."},
+        {"rock", "[rock]", "Micro-parameters of the rock (spec Table 1). All optional."},
+        {"wall", "[wall]", "The rigid walls and platens (spec section 4, wall law). All optional."},
+        {"damping", "[damping]", "Viscous dashpots at bonds and contacts (spec E13)."},
+        {"loading", "[loading]",
+         "Platen loading of the calibration tests (spec section 12): the platens close at a "
+         "constant strain rate."},
+        {"time", "[time]", "Time integration (spec section 5)."},
+        {"output", "[output]", "What is written and how often."},
+        {"numerics", "[numerics]", "Numerical parameters that do not change the model."},
+    };
+
+    auto& k = s.keys;
+    // Top level
+    k.push_back(choice<ScenarioKind>(
+        "scenario",
+        {{scenario_name(ScenarioKind::ucs), ScenarioKind::ucs},
+         {scenario_name(ScenarioKind::brazilian), ScenarioKind::brazilian}},
+        required_key(),
+        "Which test to run: uniaxial compression between platens, or the Brazilian test (a "
+        "disc between two platens).",
+        [](auto& c) -> auto& { return c.scenario; }));
+    k.push_back(text(
+        "title", optional_key(), "A free label for the case, copied into the outputs.",
+        [](auto& c) -> auto& { return c.title; }));
+
+    // [specimen]
+    k.push_back(choice<SpecimenShape::Outline>(
+        "specimen.outline",
+        {{"rectangle", SpecimenShape::Outline::rectangle}, {"disc", SpecimenShape::Outline::disc}},
+        required_key(), "Shape of the specimen: a rectangle [0, width] x [0, height] or a disc.",
+        [](auto& c) -> auto& { return c.packing.shape.outline; }));
+    k.push_back(real(
+        "specimen.width_mm", mm, positive(), required_when("specimen.outline", "rectangle"),
+        "Width of a rectangular specimen (along x).",
+        [](auto& c) -> auto& { return c.packing.shape.width; }));
+    k.push_back(real(
+        "specimen.height_mm", mm, positive(), required_when("specimen.outline", "rectangle"),
+        "Height of a rectangular specimen (along y, the loading axis of the UCS "
+        "test).",
+        [](auto& c) -> auto& { return c.packing.shape.height; }));
+    k.push_back(real(
+        "specimen.diameter_mm", mm, positive(), required_when("specimen.outline", "disc"),
+        "Diameter of a disc specimen.", [](auto& c) -> auto& { return c.packing.shape.diameter; }));
+    k.push_back(real(
+        "specimen.borehole_diameter_mm", mm, non_negative(), optional_key(),
+        "Diameter of a central circular borehole (the inner envelope of its ring "
+        "of particles); 0 means no borehole.",
+        [](auto& c) -> auto& { return c.packing.shape.borehole_diameter; }));
+    k.push_back(real(
+        "specimen.radius_min_mm", mm, positive(), required_key(),
+        "Smallest particle radius r_min; radii are drawn uniformly in [r_min, "
+        "r_max].",
+        [](auto& c) -> auto& { return c.packing.radius_min; }));
+    k.push_back(real(
+        "specimen.radius_max_mm", mm, positive(), required_key(), "Largest particle radius r_max.",
+        [](auto& c) -> auto& { return c.packing.radius_max; }));
+    k.push_back(integer(
+        "specimen.seed", none, {ge(0.0), {}}, optional_key(),
+        "Seed of the packing's random generator: the same seed gives the same "
+        "specimen.",
+        [](auto& c) -> auto& { return c.packing.seed; }));
+    k.push_back(real(
+        "specimen.contact_tolerance_mm", mm, positive(), optional_key(),
+        "Two particles touch (and are bonded) when their gap is below this.",
+        [](auto& c) -> auto& { return c.packing.contact_tolerance; }));
+
+    // [rock]
+    k.push_back(real(
+        "rock.density_kg_m3", units::kg_per_m3, positive(), optional_key(), "Particle density rho.",
+        [](auto& c) -> auto& { return c.rock.density; }));
+    k.push_back(real(
+        "rock.young_modulus_gpa", gpa, positive(), optional_key(),
+        "Particle Young's modulus E_p, sets the bond and contact normal stiffness "
+        "(E4).",
+        [](auto& c) -> auto& { return c.rock.young_modulus; }));
+    k.push_back(real(
+        "rock.stiffness_ratio", none, positive(), optional_key(),
+        "Shear to normal stiffness ratio alpha = k_s / k_n (E4).",
+        [](auto& c) -> auto& { return c.rock.stiffness_ratio; }));
+    k.push_back(real(
+        "rock.friction", none, non_negative(), optional_key(),
+        "Friction coefficient mu_p = tan(phi_p) of unbonded particle contacts.",
+        [](auto& c) -> auto& { return c.rock.friction; }));
+    k.push_back(real(
+        "rock.poisson_ratio", none, {ge(0.0), lt(0.5)}, optional_key(),
+        "Particle Poisson's ratio nu_p; enters the wall law only.",
+        [](auto& c) -> auto& { return c.rock.poisson_ratio; }));
+    k.push_back(real(
+        "rock.tensile_strength_mpa", mpa, positive(), optional_key(),
+        "Bond tensile strength sigma_c (E9).",
+        [](auto& c) -> auto& { return c.rock.tensile_strength; }));
+    k.push_back(real(
+        "rock.shear_strength_mpa", mpa, positive(), optional_key(),
+        "Bond shear strength tau_c (E10).",
+        [](auto& c) -> auto& { return c.rock.shear_strength; }));
+    k.push_back(real(
+        "rock.thickness_m", units::m, positive(), optional_key(),
+        "Out-of-plane thickness t of the 2D specimen.",
+        [](auto& c) -> auto& { return c.rock.thickness; }));
+
+    // [wall]
+    k.push_back(real(
+        "wall.young_modulus_gpa", gpa, positive(), optional_key(),
+        "Young's modulus E_w of the walls and platens.",
+        [](auto& c) -> auto& { return c.wall.young_modulus; }));
+    k.push_back(real(
+        "wall.poisson_ratio", none, {ge(0.0), lt(0.5)}, optional_key(),
+        "Poisson's ratio nu_w of the walls and platens.",
+        [](auto& c) -> auto& { return c.wall.poisson_ratio; }));
+    k.push_back(real(
+        "wall.friction", none, non_negative(), optional_key(),
+        "Friction coefficient mu_w = tan(phi_w) between particles and walls.",
+        [](auto& c) -> auto& { return c.wall.friction; }));
+
+    // [damping]
+    k.push_back(real(
+        "damping.beta", none, non_negative(), optional_key(),
+        "Dashpot factor: C_n = beta * 2 sqrt(m_ij k_n) (E13); 1 reproduces the "
+        "source, 0 switches the dashpots off.",
+        [](auto& c) -> auto& { return c.damping.beta; }));
+
+    // [loading]
+    k.push_back(real(
+        "loading.strain_rate_per_s", units::per_s, positive(), optional_key(),
+        "Platen closing speed divided by the specimen height (or diameter).",
+        [](auto& c) -> auto& { return c.loading.strain_rate; }));
+    k.push_back(real(
+        "loading.max_strain", none, {gt(0.0), lt(0.5)}, optional_key(),
+        "The test stops when the axial strain reaches this.",
+        [](auto& c) -> auto& { return c.loading.max_strain; }));
+    k.push_back(real(
+        "loading.stop_fraction_of_peak", none, {gt(0.0), lt(1.0)}, optional_key(),
+        "The test stops once the stress has fallen below this fraction of its "
+        "peak.",
+        [](auto& c) -> auto& { return c.loading.stop_fraction_of_peak; }));
+    k.push_back(real(
+        "loading.elastic_fit_low", none, {ge(0.0), lt(1.0)}, optional_key(),
+        "E and nu are the secant between these two fractions of the peak stress "
+        "(pre-peak branch): the lower one.",
+        [](auto& c) -> auto& { return c.loading.elastic_fit_low; }));
+    k.push_back(real(
+        "loading.elastic_fit_high", none, {gt(0.0), lt(1.0)}, optional_key(),
+        "The upper fraction of the peak stress of the elastic fit.",
+        [](auto& c) -> auto& { return c.loading.elastic_fit_high; }));
+
+    // [time]
+    k.push_back(real(
+        "time.safety_factor", none, {gt(0.0), le(1.0)}, optional_key(),
+        "Applied to the automatic stable time step.",
+        [](auto& c) -> auto& { return c.time.safety_factor; }));
+    k.push_back(real(
+        "time.time_step_s", units::s, positive(),
+        optional_key("automatic (the stable step x safety_factor)"),
+        "User override of the time step; must not exceed the stable step.",
+        [](auto& c) -> auto& { return c.time.time_step; }));
+    k.push_back(real(
+        "time.density_scaling", none, {ge(1.0), {}}, optional_key(),
+        "Mass scaling factor, for quasi-static calibration tests only; reported "
+        "when used.",
+        [](auto& c) -> auto& { return c.time.density_scaling; }));
+
+    // [output]
+    k.push_back(integer(
+        "output.interval_steps", units::steps, {ge(1.0), {}}, optional_key(),
+        "A time-series row is written every this many steps.",
+        [](auto& c) -> auto& { return c.output.interval_steps; }));
+
+    // [numerics]
+    k.push_back(real(
+        "numerics.neighbour_skin_fraction", none, {gt(0.0), le(2.0)}, optional_key(),
+        "Verlet skin of the neighbour grid, as a fraction of r_min.",
+        [](auto& c) -> auto& { return c.numerics.neighbour_skin_fraction; }));
+    k.push_back(real(
+        "numerics.servo_gain_fraction", none, {gt(0.0), le(1.0)}, optional_key(),
+        "Servo walls: the fraction of the stiffness-limited gain.",
+        [](auto& c) -> auto& { return c.numerics.servo_gain_fraction; }));
+
+    s.rules = make_rules();
+    return s;
+}
+
+std::string markdown_cell(const std::string& text) {
+    std::string out;
+    for (const char c : text)
+        out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out;
+}
+
+} // namespace
+
+const CaseSchema& case_schema() {
+    static const CaseSchema schema = make_schema();
+    return schema;
+}
+
+std::string case_schema_markdown() {
+    const auto& schema = case_schema();
+    std::ostringstream md;
+    md << schema_doc_begin_marker << "\n";
+    for (const auto& table : schema.tables) {
+        md << "\n### " << (table.name.empty() ? table.title : "`" + table.title + "`") << "\n\n"
+           << table.doc << "\n\n"
+           << "| key | type | unit | default | allowed values | meaning |\n"
+           << "|---|---|---|---|---|---|\n";
+        for (const auto& key : schema.keys) {
+            if (key.table() != table.name)
+                continue;
+            std::string type, allowed;
+            switch (key.kind) {
+            case ValueKind::real:
+                type = "number";
+                allowed = describe_range(key);
+                allowed = allowed.empty() ? "any finite number" : "`" + allowed + "`";
+                break;
+            case ValueKind::integer:
+                type = "integer";
+                allowed = describe_range(key);
+                allowed = allowed.empty() ? "any integer" : "`" + allowed + "`";
+                break;
+            case ValueKind::text:
+                type = "string";
+                allowed = "any string";
+                break;
+            case ValueKind::choice:
+                type = "string";
+                for (std::size_t i = 0; i < key.choices.size(); ++i)
+                    allowed += (i == 0 ? "`\"" : ", `\"") + key.choices[i] + "\"`";
+                break;
+            }
+            const std::string unit =
+                key.unit.symbol.empty() ? std::string("-") : std::string(key.unit.symbol);
+            std::string default_text = describe_default(key);
+            if (key.presence.kind == Presence::Kind::when)
+                default_text = "required when `" + key.presence.key + " = \"" + key.presence.value +
+                               "\"`, not allowed otherwise";
+            else if (key.presence.kind == Presence::Kind::required)
+                default_text = "**required**";
+            else if (key.presence.default_note.empty())
+                default_text = "`" + default_text + "`";
+            md << "| `" << key.name() << "` | " << type << " | " << markdown_cell(unit) << " | "
+               << markdown_cell(default_text) << " | " << markdown_cell(allowed) << " | "
+               << markdown_cell(key.doc) << " |\n";
+        }
+    }
+    md << "\n### Consistency rules\n\n"
+       << "Checked once every key a rule reads holds a valid value:\n\n";
+    for (const auto& rule : schema.rules)
+        md << "- " << rule.doc << "\n";
+    md << "\n" << schema_doc_end_marker << "\n";
+    return md.str();
+}
+
+} // namespace hfdem
