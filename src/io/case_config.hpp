@@ -1,11 +1,11 @@
 #pragma once
 
+#include "model/material.hpp"
+#include "packing/packing.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string>
-
-#include "model/material.hpp"
-#include "packing/packing.hpp"
 
 namespace hfdem {
 
@@ -17,14 +17,16 @@ struct LoadingConfig {
     double strain_rate = 0.05;          // 1/s, platen closing speed / specimen height
     double max_strain = 0.02;           // stop when the axial strain reaches this
     double stop_fraction_of_peak = 0.7; // stop once the stress has fallen below this x peak
-    double elastic_fit_low = 0.1;       // E and nu from the secant between these fractions
-    double elastic_fit_high = 0.5;      //   of the peak stress (pre-peak branch)
+    double stop_strain_beyond_peak =
+        0.2;                       // ... and the strain exceeds the peak strain by this fraction
+    double elastic_fit_low = 0.1;  // E and nu from the secant between these fractions
+    double elastic_fit_high = 0.5; //   of the peak stress (pre-peak branch)
 };
 
 struct TimeConfig {
-    double safety_factor = 0.8;         // applied to the automatic stable step
-    std::optional<double> time_step;    // s; user override, must be <= the stable step
-    double density_scaling = 1.0;       // mass scaling factor (quasi-static tests only)
+    double safety_factor = 0.8;      // applied to the automatic stable step
+    std::optional<double> time_step; // s; user override, must be <= the stable step
+    double density_scaling = 1.0;    // mass scaling factor (quasi-static tests only)
 };
 
 struct OutputConfig {
@@ -32,8 +34,9 @@ struct OutputConfig {
 };
 
 struct NumericsConfig {
-    double neighbour_skin_fraction = 0.5; // Verlet skin as a fraction of r_min
-    double servo_gain_fraction = 0.5;     // servo: fraction of the stiffness-limited gain
+    double neighbour_skin_fraction = 0.5;   // Verlet skin as a fraction of r_min
+    double servo_gain_fraction = 0.5;       // servo: fraction of the stiffness-limited gain
+    double servo_max_step_fraction = 0.002; // servo: largest wall move per step, x r_min
 };
 
 // Everything a case file says, in SI units (converted once at load).

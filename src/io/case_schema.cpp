@@ -581,6 +581,11 @@ CaseSchema make_schema() {
         "peak.",
         [](auto& c) -> auto& { return c.loading.stop_fraction_of_peak; }));
     k.push_back(real(
+        "loading.stop_strain_beyond_peak", none, {ge(0.0), le(10.0)}, optional_key(),
+        "... and only once the axial strain exceeds the peak strain by this "
+        "fraction, so a local break at a platen contact does not end the test.",
+        [](auto& c) -> auto& { return c.loading.stop_strain_beyond_peak; }));
+    k.push_back(real(
         "loading.elastic_fit_low", none, {ge(0.0), lt(1.0)}, optional_key(),
         "E and nu are the secant between these two fractions of the peak stress "
         "(pre-peak branch): the lower one.",
@@ -621,6 +626,10 @@ CaseSchema make_schema() {
         "numerics.servo_gain_fraction", none, {gt(0.0), le(1.0)}, optional_key(),
         "Servo walls: the fraction of the stiffness-limited gain.",
         [](auto& c) -> auto& { return c.numerics.servo_gain_fraction; }));
+    k.push_back(real(
+        "numerics.servo_max_step_fraction", none, {gt(0.0), le(0.1)}, optional_key(),
+        "Servo walls: the largest wall move per step, as a fraction of r_min.",
+        [](auto& c) -> auto& { return c.numerics.servo_max_step_fraction; }));
 
     s.rules = make_rules();
     return s;

@@ -156,10 +156,15 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
                                      s.axial_stress / mpa, peak / mpa, s.cracks_tensile,
                                      s.cracks_shear);
         }
-        if (peak > 0.0 && run.peak_index + 1 < run.samples.size() &&
-            s.axial_stress < config.loading.stop_fraction_of_peak * peak) {
-            run.stop_reason = fmt::format("stress fell below {} x peak after the peak",
-                                          config.loading.stop_fraction_of_peak);
+        // Post-peak: the stress is below the fraction of the peak AND the platen has gone
+        // on past the peak strain, so a local break at a platen contact (a dip the
+        // specimen recovers from) does not end the test.
+        const double peak_strain = run.samples[run.peak_index].axial_strain;
+        if (peak > 0.0 && s.axial_stress < config.loading.stop_fraction_of_peak * peak &&
+            s.axial_strain > (1.0 + config.loading.stop_strain_beyond_peak) * peak_strain) {
+            run.stop_reason = fmt::format(
+                "stress fell below {} x peak, {} x peak strain past the peak",
+                config.loading.stop_fraction_of_peak, config.loading.stop_strain_beyond_peak);
             break;
         }
         if (s.axial_strain >= config.loading.max_strain) {
