@@ -37,6 +37,7 @@ WallContact make_wall_contact(int particle, WallSide side, double mass,
 Simulation::Simulation(Particles particles, Walls walls, MechanicsParameters parameters)
     : particles_(std::move(particles)), walls_(walls), parameters_(parameters) {
     bonded_offsets_.assign(particles_.size() + 1, 0);
+    bond_incidence_.build(particles_.size(), bonds_); // no bonds until bond_touching_pairs
 }
 
 void Simulation::bond_touching_pairs(double tolerance) {
@@ -361,12 +362,17 @@ void Simulation::move_walls() {
         if (!wall.active || wall.control == WallControl::fixed)
             continue;
         if (wall.control == WallControl::servo) {
-            double stiffness = 0.0;
+            // Controlled on the spring forces: the dashpot force follows the wall's own
+            // velocity within the step, and fed back it makes the loop oscillate.
+            double stiffness = 0.0, spring_force = 0.0;
             for (const auto& c : wall_contacts_)
-                if (c.side == side && c.normal_force > 0.0)
+                if (c.side == side && c.normal_force > 0.0) {
                     stiffness += c.normal_stiffness;
+                    spring_force += c.normal_force;
+                }
+            const double spring_stress = spring_force / (wall_length(side) * t);
             wall.inward_velocity =
-                servo_inward_velocity(wall.target_stress, wall_stress(side), stiffness,
+                servo_inward_velocity(wall.target_stress, spring_stress, stiffness,
                                       wall_length(side), t, dt_, parameters_.servo);
         }
         wall.position += wall_sign(side) * wall.inward_velocity * dt_;

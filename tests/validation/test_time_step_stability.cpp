@@ -1,0 +1,358 @@
+// Is the automatic step stable_time_step() really stable? The one-step map of the real
+// step() is linearised about a rest state by finite differences, and its spectral
+// radius is computed with Eigen.
+//
+// State z: positions (2N), rotations (N), velocities (2N), spins (N), and each bond's
+// shear force and moment (2B): everything step() carries from one step to the next
+// (the normal force is of total form, a function of the positions).
+//
+// Known neutral part. Rigid translations and the rigid rotation of the positions are
+// force-free, the rotations theta enter no force at all, and rigid velocity fields
+// (translation, and rotation with v = Omega z x (x - c), omega = Omega) are force-free
+// too. They span an invariant subspace S (dimension N + 6) on which the map has the
+// eigenvalue 1 exactly, with 2 x 2 Jordan blocks (x += dt v). Finite differences of a
+// Jordan block give eigenvalues 1 +- sqrt(noise), so the spectrum is computed as
+// {1 on S} + eig(Q2^T J Q2), Q2 an orthonormal basis of the complement of S (the
+// quotient map; S invariant makes this exact). The invariance is checked.
+
+#include "core/constants.hpp"
+#include "mechanics_clusters.hpp"
+#include "simulation/simulation.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <gtest/gtest.h>
+#include <vector>
+
+using namespace hfdem;
+using namespace hfdem::test;
+
+namespace {
+
+constexpr double density = 2620.0;
+constexpr double thickness = 1.0;
+constexpr double stability_tolerance = 1e-9; // spectral radius <= 1 + this
+
+MechanicsParameters parameters(double beta) {
+    MechanicsParameters p;
+    p.damping.beta = beta;
+    p.rock.tensile_strength = 1e30; // perturbations must not break bonds
+    p.rock.shear_strength = 1e30;
+    return p;
+}
+
+std::vector<double> state_of(const Simulation& sim) {
+    const Particles& p = sim.particles();
+    std::vector<double> z;
+    for (const auto& x : p.position) {
+        z.push_back(x.x);
+        z.push_back(x.y);
+    }
+    z.insert(z.end(), p.rotation.begin(), p.rotation.end());
+    for (const auto& v : p.velocity) {
+        z.push_back(v.x);
+        z.push_back(v.y);
+    }
+    z.insert(z.end(), p.spin.begin(), p.spin.end());
+    for (const auto& b : sim.bonds())
+        z.push_back(b.shear_force);
+    for (const auto& b : sim.bonds())
+        z.push_back(b.moment);
+    return z;
+}
+
+void set_state(Simulation& sim, const std::vector<double>& z) {
+    Particles& p = sim.particles();
+    const std::size_t n = p.size(), nb = sim.bonds().size();
+    std::size_t q = 0;
+    for (std::size_t k = 0; k < n; ++k, q += 2)
+        p.position[k] = {z[q], z[q + 1]};
+    for (std::size_t k = 0; k < n; ++k)
+        p.rotation[k] = z[q++];
+    for (std::size_t k = 0; k < n; ++k, q += 2)
+        p.velocity[k] = {z[q], z[q + 1]};
+    for (std::size_t k = 0; k < n; ++k)
+        p.spin[k] = z[q++];
+    for (std::size_t k = 0; k < nb; ++k)
+        sim.bonds()[k].shear_force = z[q++];
+    for (std::size_t k = 0; k < nb; ++k)
+        sim.bonds()[k].moment = z[q++];
+}
+
+// A bonded cluster at rest, contact lists built.
+struct Cluster {
+    Simulation rest;
+    double r_min;
+};
+
+Cluster make_cluster(const std::vector<Disk>& disks, double beta, double skin = 0.25e-3) {
+    MechanicsParameters params = parameters(beta);
+    params.neighbour_skin = skin;
+    Simulation sim(make_particles(disks, density, thickness), Walls{}, params);
+    sim.bond_touching_pairs(1e-9);
+    sim.stable_time_step(); // builds the neighbour and contact lists once
+    double r_min = 1e9;
+    for (const auto& d : disks)
+        r_min = std::min(r_min, d.radius);
+    return {std::move(sim), r_min};
+}
+
+// Perturbation size of each state component, also the units of the scaled state.
+std::vector<double> scales(const Cluster& c, double dt) {
+    const double dx = 5e-7; // m; Richardson-extrapolated central differences below
+    const std::size_t n = c.rest.particles().size();
+    std::vector<double> s;
+    s.insert(s.end(), 2 * n, dx);
+    s.insert(s.end(), n, dx / c.r_min);
+    s.insert(s.end(), 2 * n, dx / dt);
+    s.insert(s.end(), n, dx / (dt * c.r_min));
+    for (const auto& b : c.rest.bonds())
+        s.push_back(b.shear_stiffness * dx);
+    for (const auto& b : c.rest.bonds())
+        s.push_back(b.rotational_stiffness * dx / c.r_min);
+    return s;
+}
+
+// Jacobian of one step() at the rest state, in scaled coordinates:
+// J(i, k) = dG_i/dz_k * s_k / s_i, from (4 D(h) - D(2h)) / 3 with central differences D
+// (error O(h^4); the map is linear in all but the positions anyway).
+Eigen::MatrixXd jacobian(const Cluster& c, double dt) {
+    const std::vector<double> z0 = state_of(c.rest);
+    const std::vector<double> s = scales(c, dt);
+    const auto m = static_cast<Eigen::Index>(z0.size());
+    Eigen::MatrixXd J(m, m);
+    const auto image = [&](std::size_t k, double h) {
+        Simulation sim = c.rest;
+        sim.set_time_step(dt);
+        std::vector<double> z = z0;
+        z[k] += h * s[k];
+        set_state(sim, z);
+        sim.step();
+        return state_of(sim);
+    };
+    for (std::size_t k = 0; k < z0.size(); ++k) {
+        const auto p1 = image(k, 1.0), m1 = image(k, -1.0), p2 = image(k, 2.0), m2 = image(k, -2.0);
+        for (std::size_t i = 0; i < z0.size(); ++i) {
+            const double d1 = (p1[i] - m1[i]) / 2.0, d2 = (p2[i] - m2[i]) / 4.0;
+            J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) =
+                (4.0 * d1 - d2) / 3.0 / s[i];
+        }
+    }
+    return J;
+}
+
+// Orthonormal basis of S (first N + 6 columns of Q) and of its complement.
+Eigen::MatrixXd neutral_basis(const Cluster& c, double dt) {
+    const Particles& p = c.rest.particles();
+    const std::vector<double> s = scales(c, dt);
+    const auto n = static_cast<Eigen::Index>(p.size());
+    const Eigen::Index m = static_cast<Eigen::Index>(s.size());
+    Vec2 centre{};
+    for (const auto& x : p.position)
+        centre += x;
+    centre = centre / static_cast<double>(n);
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(m, n + 6);
+    const Eigen::Index theta0 = 2 * n, v0 = 3 * n, w0 = 5 * n;
+    for (Eigen::Index k = 0; k < n; ++k) {
+        const Vec2 r = p.position[static_cast<std::size_t>(k)] - centre;
+        S(2 * k, 0) = 1.0 / s[0]; // translation of the positions
+        S(2 * k + 1, 1) = 1.0 / s[0];
+        S(2 * k, 2) = -r.y / s[0]; // rotation of the positions
+        S(2 * k + 1, 2) = r.x / s[0];
+        S(theta0 + k, 3 + k) = 1.0; // each rotation angle
+        S(v0 + 2 * k, n + 3) = 1.0; // translation velocity
+        S(v0 + 2 * k + 1, n + 4) = 1.0;
+        S(v0 + 2 * k, n + 5) = -r.y; // rigid rotation velocity and spin
+        S(v0 + 2 * k + 1, n + 5) = r.x;
+        S(w0 + k, n + 5) = 1.0;
+    }
+    for (Eigen::Index k = 0; k < n; ++k) // velocities in scaled units
+        for (Eigen::Index col = n + 3; col < n + 6; ++col) {
+            S(v0 + 2 * k, col) /= s[static_cast<std::size_t>(v0)];
+            S(v0 + 2 * k + 1, col) /= s[static_cast<std::size_t>(v0)];
+            S(w0 + k, col) /= s[static_cast<std::size_t>(w0 + k)];
+        }
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(S);
+    return qr.householderQ();
+}
+
+struct Spectrum {
+    double radius;          // max(1, spectral radius of the quotient map)
+    double quotient_radius; // spectral radius of the quotient map
+    double invariance;      // |Q2^T J Q1| / |J|: S is invariant when ~ 0
+    double raw_radius;      // spectral radius of J itself (Jordan noise included)
+};
+
+Spectrum spectrum(const Cluster& c, double dt) {
+    const Eigen::MatrixXd J = jacobian(c, dt);
+    const Eigen::MatrixXd Q = neutral_basis(c, dt);
+    const auto neutral = static_cast<Eigen::Index>(c.rest.particles().size() + 6);
+    const Eigen::MatrixXd Q1 = Q.leftCols(neutral), Q2 = Q.rightCols(Q.cols() - neutral);
+    const Eigen::MatrixXd quotient = Q2.transpose() * J * Q2;
+    const auto radius_of = [](const Eigen::MatrixXd& A) {
+        Eigen::EigenSolver<Eigen::MatrixXd> solver(A, false);
+        return solver.eigenvalues().cwiseAbs().maxCoeff();
+    };
+    Spectrum out;
+    out.quotient_radius = radius_of(quotient);
+    out.radius = std::max(1.0, out.quotient_radius);
+    out.invariance = (Q2.transpose() * J * Q1).norm() / J.norm();
+    out.raw_radius = radius_of(J);
+    return out;
+}
+
+bool stable(const Cluster& c, double dt) {
+    return spectrum(c, dt).radius <= 1.0 + stability_tolerance;
+}
+
+// The largest stable dt, by bisection to a relative 1e-5 from a bracket around `guess`.
+double critical_step(const Cluster& c, double guess) {
+    double lo = guess, hi = guess;
+    if (stable(c, guess)) {
+        do {
+            lo = hi;
+            hi *= 1.5;
+        } while (stable(c, hi));
+    } else {
+        do {
+            hi = lo;
+            lo /= 1.5;
+        } while (!stable(c, lo));
+    }
+    while (hi - lo > 1e-5 * lo) {
+        const double mid = 0.5 * (lo + hi);
+        (stable(c, mid) ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+// sqrt(m_min / k_max), the unit of the spec's eigen-analysis figures.
+double natural_time(const Cluster& c) {
+    const auto& p = c.rest.particles();
+    const double m_min = *std::min_element(p.mass.begin(), p.mass.end());
+    double k_max = 0.0;
+    for (const auto& b : c.rest.bonds())
+        k_max = std::max(k_max, b.normal_stiffness);
+    return std::sqrt(m_min / k_max);
+}
+
+} // namespace
+
+TEST(TimeStep, EqualPairCriticalStepMatchesModalAnalysis) {
+    const SingleThread serial;
+    // Equal pair r = 1 mm: m = rho pi r^2 t, J = m r^2 / 2, d = 2r, k_n = E_p t (D = L),
+    // k_s = alpha k_n, k_theta = E_p t D^3 / (12 L) = k_n r^2 / 3, m_ij = m. The pair's
+    // non-rigid motion splits into three decoupled modes (w^2 stiffness, g damping, per
+    // unit inertia):
+    //   normal xi = d - L0:  m/2 xi'' = -k_n xi - C_n xi'   -> w^2 = 2 k_n / m, g = 2 C_n / m
+    //   shear gamma = u - (d/2)(th_i + th_j): gamma'' = -(2/m + d^2/(2J)) (k_s gamma +
+    //     C_s gamma') = -(6/m)(...)                         -> w^2 = 6 k_s / m, g = 6 C_s / m
+    //   bending psi = th_j - th_i: J psi'' = -2 k_theta psi -> w^2 = 4 k_n / (3 m), g = 0
+    // Leapfrog with the dashpot on the lagged velocity, x+ = 2x - x- - h^2 w^2 x
+    // - h g (x - x-), is stable iff h^2 w^2 + 2 h g < 4: h_c = (sqrt(g^2 + 4 w^2) - g) / w^2.
+    // beta = 0: shear h_c = 2 / sqrt(3.3 k_n/m) = 1.1010 sqrt(m/k_n), the smallest.
+    // beta = 1: C_n = 2 sqrt(m k_n), C_s = C_n sqrt(0.55); shear w^2 = 3.3 a^2,
+    //   g = 12 sqrt(0.55) a = 8.89944 a (a = sqrt(k_n/m)): h_c = (sqrt(79.2 + 13.2)
+    //   - 8.89944) / 3.3 / a = (9.61249 - 8.89944) / 3.3 / a = 0.21608 / a; normal
+    //   w^2 = 2 a^2, g = 4 a: h_c = (sqrt(24) - 4) / 2 / a = 0.44949 / a. So 0.21608 sqrt(m/k_n).
+    const double r = 1e-3;
+    const double m = density * pi * r * r * thickness, kn = 66e9, alpha = 0.55;
+    const auto limit = [](double w2, double g) { return (std::sqrt(g * g + 4.0 * w2) - g) / w2; };
+    for (double beta : {0.0, 1.0}) {
+        const double cn = beta * 2.0 * std::sqrt(m * kn), cs = cn * std::sqrt(alpha);
+        const double hand =
+            std::min({limit(2.0 * kn / m, 2.0 * cn / m), limit(6.0 * alpha * kn / m, 6.0 * cs / m),
+                      limit(4.0 * kn / (3.0 * m), 0.0)});
+        EXPECT_NEAR(hand / std::sqrt(m / kn), beta == 0.0 ? 1.10096 : 0.21608, 1e-4);
+        const Cluster c = make_cluster({{{0.0, 0.0}, r}, {{2.0 * r, 0.0}, r}}, beta);
+        Simulation copy = c.rest;
+        const double estimate = copy.stable_time_step();
+        const double critical = critical_step(c, 0.5 * hand);
+        std::printf("[measured] equal pair beta = %.0f: critical dt %.6e (hand %.6e, rel. "
+                    "error %.1e), estimate %.6e = critical / %.3f\n",
+                    beta, critical, hand, critical / hand - 1.0, estimate, critical / estimate);
+        EXPECT_NEAR(critical / hand, 1.0, 1e-4);
+        EXPECT_LE(estimate, critical);
+        EXPECT_LE(spectrum(c, estimate).radius, 1.0 + stability_tolerance);
+    }
+}
+
+namespace {
+
+// Prints and checks one cluster: the estimate is stable, and not absurdly conservative.
+void check_cluster(const char* name, const std::vector<Disk>& disks, double spec_figure) {
+    const Cluster c = make_cluster(disks, 1.0);
+    Simulation copy = c.rest;
+    const double estimate = copy.stable_time_step();
+    // The same cluster with no unbonded candidate contacts (they are counted as touching
+    // by the estimate but do not act at rest).
+    Cluster bare = make_cluster(disks, 1.0, 1e-9);
+    const double bare_estimate = bare.rest.stable_time_step();
+    const Spectrum at_estimate = spectrum(c, estimate);
+    const double critical = critical_step(c, estimate);
+    const double unit = natural_time(c);
+    std::printf("[measured] %s: %zu disks, %zu bonds, %zu candidate contacts\n", name,
+                c.rest.particles().size(), c.rest.bonds().size(), c.rest.contacts().size());
+    std::printf("[measured]   spectral radius at dt_auto = %.15f (quotient %.3e - 1, raw %.3e "
+                "- 1, invariance residual %.1e)\n",
+                at_estimate.radius, at_estimate.quotient_radius - 1.0, at_estimate.raw_radius - 1.0,
+                at_estimate.invariance);
+    std::printf("[measured]   dt_auto = %.4e s = %.4f sqrt(m_min/k_max) (without candidate "
+                "contacts %.4e s = %.4f); true critical = %.4e s = %.4f sqrt(m_min/k_max) "
+                "(spec's eigen-analysis ~%.3f); critical / dt_auto = %.3f\n",
+                estimate, estimate / unit, bare_estimate, bare_estimate / unit, critical,
+                critical / unit, spec_figure, critical / estimate);
+    EXPECT_LE(at_estimate.radius, 1.0 + stability_tolerance);
+    EXPECT_LT(at_estimate.invariance, 1e-9);
+    EXPECT_LE(estimate, critical);
+    EXPECT_LT(critical / estimate, 5.0) << "the automatic step is too conservative";
+}
+
+} // namespace
+
+TEST(TimeStep, AutomaticStepIsStableForModelACluster) {
+    const SingleThread serial;
+    // "A 0.5 mm disk among 2.5 mm ones": every third disk 0.5 mm, the others 1.5-2.5 mm.
+    std::vector<double> radii = uniform_radii(15, 1.5e-3, 2.5e-3, 51);
+    for (std::size_t k = 2; k < radii.size(); k += 3)
+        radii[k] = 0.5e-3;
+    check_cluster("model A, small among large", tangent_cluster(radii, 0.05e-3), 0.024);
+    check_cluster("model A, uniform 0.5-2.5 mm",
+                  tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3), 0.024);
+}
+
+TEST(TimeStep, AutomaticStepIsStableForModelBCluster) {
+    const SingleThread serial;
+    check_cluster("model B, uniform 0.5-1.0 mm",
+                  tangent_cluster(uniform_radii(15, 0.5e-3, 1.0e-3, 53), 0.05e-3), 0.05);
+}
+
+TEST(TimeStep, RunsAgreeWithTheEigenAnalysis) {
+    const SingleThread serial;
+    // The real run: random velocities at dt_auto decay (beta = 1); at 1.05 times the
+    // critical step of the eigen-analysis they grow without bound.
+    const auto disks = tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3);
+    const Cluster c = make_cluster(disks, 1.0);
+    Simulation probe = c.rest;
+    const double estimate = probe.stable_time_step();
+    const double critical = critical_step(c, estimate);
+    const auto kinetic_ratio = [&](double dt, int steps) {
+        Simulation sim = c.rest;
+        randomize_velocities(sim.particles(), 1e-3, 54);
+        remove_rigid_motion(sim.particles());
+        sim.set_time_step(dt);
+        const double e0 = sim.kinetic_energy();
+        for (int k = 0; k < steps && sim.kinetic_energy() < 1e6 * e0; ++k)
+            sim.step();
+        return sim.kinetic_energy() / e0;
+    };
+    const double at_estimate = kinetic_ratio(estimate, 20000);
+    const double beyond = kinetic_ratio(1.05 * critical, 20000);
+    std::printf("[measured] KE ratio after the run: %.2e at dt_auto, %.2e at 1.05 x critical\n",
+                at_estimate, beyond);
+    EXPECT_LT(at_estimate, 1e-3);
+    EXPECT_GT(beyond, 1e6);
+}
