@@ -3,6 +3,7 @@
 # and the AddressSanitizer + UBSan build of the unit tier.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+export OMP_WAIT_POLICY=PASSIVE # tests run side by side on few cores: idle threads must sleep, not spin
 jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
