@@ -33,6 +33,13 @@ struct OutputConfig {
     std::int64_t interval_steps = 1000; // timeseries row every N steps
 };
 
+// Periodic checkpoints (docs/long-runs.md). They never change the results and are left
+// out of the case's fingerprint, so a resumed run may use other intervals.
+struct CheckpointConfig {
+    double interval_wall_s = 300.0;  // every this many seconds of wall time; 0: never
+    std::int64_t interval_steps = 0; // every this many steps; 0: never
+};
+
 struct NumericsConfig {
     double neighbour_skin_fraction = 0.5;   // Verlet skin as a fraction of r_min
     double servo_gain_fraction = 0.5;       // servo: fraction of the stiffness-limited gain
@@ -52,6 +59,7 @@ struct CaseConfig {
     TimeConfig time;
     OutputConfig output;
     NumericsConfig numerics;
+    CheckpointConfig checkpoint;
 };
 
 // Loads and validates a case file. Throws InputError listing every problem of the

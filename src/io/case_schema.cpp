@@ -454,6 +454,11 @@ CaseSchema make_schema() {
         {"time", "[time]", "Time integration (spec section 5)."},
         {"output", "[output]", "What is written and how often."},
         {"numerics", "[numerics]", "Numerical parameters that do not change the model."},
+        {"checkpoint", "[checkpoint]",
+         "Periodic checkpoints to `OUT/checkpoint.bin`, from which `hfdem run --resume` "
+         "continues (docs/long-runs.md). A checkpoint is also written at the end and when the "
+         "run is interrupted. They never change the results and are not part of the case's "
+         "fingerprint, so a resumed run may use other intervals."},
     };
 
     auto& k = s.keys;
@@ -630,6 +635,19 @@ CaseSchema make_schema() {
         "numerics.servo_max_step_fraction", none, {gt(0.0), le(0.1)}, optional_key(),
         "Servo walls: the largest wall move per step, as a fraction of r_min.",
         [](auto& c) -> auto& { return c.numerics.servo_max_step_fraction; }));
+
+    // [checkpoint]
+    k.push_back(real(
+        "checkpoint.interval_wall_s", units::s, non_negative(), optional_key(),
+        "A checkpoint is written once this much wall-clock time has passed since the last "
+        "one (checked after each output interval); 0 switches it off.",
+        [](auto& c) -> auto& { return c.checkpoint.interval_wall_s; }));
+    k.push_back(integer(
+        "checkpoint.interval_steps", units::steps, {ge(0.0), {}}, optional_key(),
+        "A checkpoint is written once this many steps have passed since the last one "
+        "(checked after each output interval, so it rounds up to a multiple of "
+        "output.interval_steps); 0 switches it off.",
+        [](auto& c) -> auto& { return c.checkpoint.interval_steps; }));
 
     s.rules = make_rules();
     return s;
