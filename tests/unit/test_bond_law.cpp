@@ -1,6 +1,7 @@
 // The bond law of spec section 2 (E1-E8, E13) on one or two bonds, expected values
 // derived by hand in the comments.
 
+#include "../support/single_thread.hpp"
 #include "core/constants.hpp"
 #include "core/random.hpp"
 #include "mechanics/bond_law.hpp"
@@ -22,20 +23,7 @@ constexpr double alpha = 0.55; // k_s / k_n
 constexpr double density = 2620.0;
 constexpr double thickness = 1.0;
 
-// Step-heavy tests of tiny systems run on one thread: with two test processes on two
-// cores (ctest -j2), every OpenMP parallel region of a few-particle step can cost a
-// scheduler time slice, and a test of a second takes minutes. The engine's results do
-// not depend on the thread count (MechanicsValidation.OneAndTwoThreadsBitIdentical).
-class SingleThread {
-  public:
-    SingleThread() : saved_(omp_get_max_threads()) { omp_set_num_threads(1); }
-    ~SingleThread() { omp_set_num_threads(saved_); }
-    SingleThread(const SingleThread&) = delete;
-    SingleThread& operator=(const SingleThread&) = delete;
-
-  private:
-    int saved_;
-};
+using hfdem::test::SingleThread;
 
 MechanicsParameters parameters(double beta) {
     MechanicsParameters p;

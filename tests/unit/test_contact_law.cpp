@@ -1,5 +1,6 @@
 // Unbonded contacts and walls (spec section 4), expected values derived by hand.
 
+#include "../support/single_thread.hpp"
 #include "core/constants.hpp"
 #include "mechanics/bond_law.hpp"
 #include "mechanics/contact_law.hpp"
@@ -19,20 +20,7 @@ namespace {
 constexpr double density = 2620.0;
 constexpr double thickness = 1.0;
 
-// Step-heavy tests of tiny systems run on one thread: with two test processes on two
-// cores (ctest -j2), every OpenMP parallel region of a few-particle step can cost a
-// scheduler time slice, and a test of a second takes minutes. The engine's results do
-// not depend on the thread count (MechanicsValidation.OneAndTwoThreadsBitIdentical).
-class SingleThread {
-  public:
-    SingleThread() : saved_(omp_get_max_threads()) { omp_set_num_threads(1); }
-    ~SingleThread() { omp_set_num_threads(saved_); }
-    SingleThread(const SingleThread&) = delete;
-    SingleThread& operator=(const SingleThread&) = delete;
-
-  private:
-    int saved_;
-};
+using hfdem::test::SingleThread;
 
 // Pair r_i = 1 mm, r_j = 3 mm with the default rock (E_p = 66 GPa, alpha = 0.55):
 // L = 4 mm, D = 3 mm, k_n = E_p D t / L = 49.5e9 N/m, k_s = 27.225e9 N/m (E1-E4).
