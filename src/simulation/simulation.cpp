@@ -102,7 +102,8 @@ double Simulation::stable_time_step() {
         couplings.push_back({w.particle, -1, w.normal_stiffness, w.shear_stiffness, 0.0,
                              w.normal_damping, w.shear_damping,
                              particles_.radius[static_cast<std::size_t>(w.particle)], 0.0});
-    return hfdem::stable_time_step(particles_, couplings);
+    stable_time_step_estimate_ = hfdem::stable_time_step(particles_, couplings);
+    return stable_time_step_estimate_;
 }
 
 void Simulation::run(std::int64_t steps) {

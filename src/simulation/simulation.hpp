@@ -35,6 +35,9 @@ class Simulation {
 
     // Largest stable step for the current bonds and contacts, no safety factor.
     double stable_time_step();
+    // The value the last stable_time_step() call returned (the set-up's estimate), 0
+    // before any call. For checks that must not recompute it (numerical_guard).
+    double stable_time_step_estimate() const { return stable_time_step_estimate_; }
     void set_time_step(double dt) { dt_ = dt; }
     double time_step() const { return dt_; }
 
@@ -50,6 +53,11 @@ class Simulation {
     Walls& walls() { return walls_; }
     const Walls& walls() const { return walls_; }
     const CrackCatalogue& cracks() const { return cracks_; }
+    // What each interaction did in the last step, indexed like bonds(), contacts() and
+    // wall_contacts() (springs and dashpots together).
+    const std::vector<PairForce>& bond_forces() const { return bond_forces_; }
+    const std::vector<PairForce>& contact_forces() const { return contact_forces_; }
+    const std::vector<PairForce>& wall_contact_forces() const { return wall_contact_forces_; }
     const MechanicsParameters& parameters() const { return parameters_; }
 
     double time() const { return time_; }
@@ -101,6 +109,7 @@ class Simulation {
     std::vector<std::vector<std::int32_t>> broken_by_thread_;
 
     double dt_ = 0.0;
+    double stable_time_step_estimate_ = 0.0;
     double time_ = 0.0;
     std::int64_t step_ = 0;
     std::int64_t rebuilds_ = 0;
