@@ -6,8 +6,10 @@
 
 #include "core/error.hpp"
 #include "io/case_schema.hpp"
+#include "io/case_text_screen.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -44,11 +46,18 @@ std::string lower(std::string_view text) {
 // How far `typed` is from `candidate`, or nullopt when they are too far apart to
 // suggest. A candidate that only adds a unit suffix (density -> density_kg_m3) is close.
 std::optional<std::size_t> closeness(std::string_view typed, std::string_view candidate) {
-    const std::string a = lower(typed), b = lower(candidate);
-    if (b.size() > a.size() && b.compare(0, a.size(), a) == 0 && b[a.size()] == '_')
+    if (candidate.size() > typed.size() && candidate[typed.size()] == '_' &&
+        lower(candidate.substr(0, typed.size())) == lower(typed))
         return 1;
+    const std::size_t limit =
+        std::max<std::size_t>(2, std::max(typed.size(), candidate.size()) / 3);
+    // The distance is at least the difference in length: skip the O(|a| |b|) table
+    // when that alone is too far (a megabyte-long key must not cost a gigabyte).
+    const std::size_t longer = std::max(typed.size(), candidate.size());
+    if (longer - std::min(typed.size(), candidate.size()) > limit)
+        return std::nullopt;
+    const std::string a = lower(typed), b = lower(candidate);
     const std::size_t d = edit_distance(a, b);
-    const std::size_t limit = std::max<std::size_t>(2, std::max(a.size(), b.size()) / 3);
     if (d <= limit)
         return d;
     return std::nullopt;
@@ -61,6 +70,9 @@ std::string join_quoted(const std::vector<std::string>& items, const char* open,
         out += (i == 0 ? "" : i + 1 == items.size() ? " or " : ", ") + (open + items[i] + close);
     return out;
 }
+
+// Keys longer than this are cut in the messages (the longest valid path has 32 characters).
+constexpr std::size_t longest_key_shown = 100;
 
 std::string truncate(std::string text, std::size_t limit = 60) {
     if (text.size() > limit)
@@ -88,42 +100,106 @@ std::string toml_quoted(std::string_view text) {
     return out + "\"";
 }
 
-// "the string \"66\"", "the integer 5", "a table"...
-std::string describe_node(const toml::node& node) {
-    std::ostringstream out;
+// A value as written, for messages, cut off past `limit` characters. Written here,
+// not with toml++'s formatter: toml++ 3.3's is undefined for inf, nan and the most
+// negative integer inside arrays (its column count casts log10(inf) to size_t).
+// The early return bounds the recursion by `limit` whatever the nesting.
+void render_value(const toml::node& node, std::string& out, std::size_t limit) {
+    if (out.size() > limit)
+        return;
     switch (node.type()) {
     case toml::node_type::string:
-        out << "the string " << toml_quoted(node.as_string()->get());
-        break;
+        out += toml_quoted(node.as_string()->get());
+        return;
     case toml::node_type::integer:
-        out << "the integer " << node.as_integer()->get();
-        break;
+        out += std::to_string(node.as_integer()->get());
+        return;
     case toml::node_type::floating_point:
-        out << "the float " << format_number(node.as_floating_point()->get());
-        break;
+        out += format_number(node.as_floating_point()->get());
+        return;
     case toml::node_type::boolean:
-        out << "the boolean " << (node.as_boolean()->get() ? "true" : "false");
-        break;
-    case toml::node_type::table:
-        out << "a table";
-        break;
-    case toml::node_type::array:
-        out << "an array " << *node.as_array();
-        break;
+        out += node.as_boolean()->get() ? "true" : "false";
+        return;
+    case toml::node_type::array: {
+        out += '[';
+        bool first = true;
+        for (const auto& element : *node.as_array()) {
+            if (!first)
+                out += ", ";
+            first = false;
+            render_value(element, out, limit);
+            if (out.size() > limit)
+                return;
+        }
+        out += ']';
+        return;
+    }
+    case toml::node_type::table: {
+        out += '{';
+        bool first = true;
+        for (auto&& [key, value] : *node.as_table()) {
+            out += first ? " " : ", ";
+            first = false;
+            out += toml_quoted(key.str());
+            out += " = ";
+            render_value(value, out, limit);
+            if (out.size() > limit)
+                return;
+        }
+        out += first ? "}" : " }";
+        return;
+    }
     case toml::node_type::date:
-        out << "the date " << *node.as_date();
-        break;
     case toml::node_type::time:
-        out << "the time " << *node.as_time();
-        break;
-    case toml::node_type::date_time:
-        out << "the date-time " << *node.as_date_time();
-        break;
+    case toml::node_type::date_time: {
+        std::ostringstream text; // toml++ prints these field by field: no formatter
+        if (const auto* d = node.as_date())
+            text << *d;
+        else if (const auto* t = node.as_time())
+            text << *t;
+        else
+            text << *node.as_date_time();
+        out += text.str();
+        return;
+    }
     case toml::node_type::none:
-        out << "nothing";
+        return;
+    }
+}
+
+// "the string \"66\"", "the integer 5", "a table"...
+std::string describe_node(const toml::node& node) {
+    constexpr std::size_t limit = 60;
+    std::string value;
+    render_value(node, value, limit);
+    const auto labelled = [&](const char* label) {
+        std::string out = label; // appended: GCC 12 -O3 misfires -Wrestrict on "a" + b
+        out += value;
+        return truncate(std::move(out), limit);
+    };
+    switch (node.type()) {
+    case toml::node_type::string:
+        return labelled("the string ");
+    case toml::node_type::integer:
+        return labelled("the integer ");
+    case toml::node_type::floating_point:
+        return labelled("the float ");
+    case toml::node_type::boolean:
+        return labelled("the boolean ");
+    case toml::node_type::table:
+        return "a table";
+    case toml::node_type::array:
+        return labelled("an array ");
+    case toml::node_type::date:
+        return labelled("the date ");
+    case toml::node_type::time:
+        return labelled("the time ");
+    case toml::node_type::date_time:
+        return labelled("the date-time ");
+    case toml::node_type::none:
         break;
     }
-    return truncate(out.str());
+    return "nothing";
 }
 
 std::string table_label(const std::string& table) {
@@ -199,6 +275,9 @@ class Loader {
     std::set<std::string> not_applicable_; // conditional keys whose condition is false
 
     void report(int line, std::string key, std::string message) {
+        // No real key is that long; a garbage file's must not fill the terminal.
+        if (key.size() > longest_key_shown)
+            key = truncate(std::move(key), longest_key_shown);
         issues_.push_back({file_, line, std::move(key), std::move(message)});
     }
 
@@ -246,8 +325,8 @@ class Loader {
                                                                 : table.name.substr(dot + 1));
             }
 
-        std::string message = "unknown " + std::string(is_table ? "table" : "key") + " '" + name +
-                              "' " + table_label(prefix);
+        std::string message = "unknown " + std::string(is_table ? "table" : "key") + " '" +
+                              truncate(name, longest_key_shown) + "' " + table_label(prefix);
         std::size_t best_local = SIZE_MAX;
         std::vector<std::string> local_hits;
         const auto consider = [&](const std::string& candidate, const std::string& shown) {
@@ -474,9 +553,40 @@ class Loader {
     }
 };
 
+// "4 MiB", "50.3 MiB", "812 KiB", "17 bytes".
+std::string byte_size(std::uintmax_t bytes) {
+    constexpr double kib = 1024.0, mib = 1024.0 * 1024.0;
+    const auto b = static_cast<double>(bytes);
+    if (b >= mib)
+        return format_number(b / mib, 3) + " MiB";
+    if (b >= kib)
+        return format_number(b / kib, 3) + " KiB";
+    return std::to_string(bytes) + " bytes";
+}
+
+std::string too_large_message(std::string size) {
+    std::string out = "the case file is ";
+    out += size;
+    out += ", over the limit of ";
+    out += byte_size(max_case_file_bytes);
+    out += " for a case file (max_case_file_bytes; a case file is a few KiB of TOML): is "
+           "this the right file?";
+    return out;
+}
+
+// Refusals before parsing: too large, not UTF-8 TOML text, or text the TOML library
+// cannot read safely (case_text_screen.hpp).
+void check_is_case_text(const std::string& text, const std::string& file_name) {
+    if (text.size() > max_case_file_bytes)
+        throw InputError({InputIssue{file_name, 0, "", too_large_message(byte_size(text.size()))}});
+    if (auto problem = screen_case_text(text))
+        throw InputError({InputIssue{file_name, problem->line, "", std::move(problem->message)}});
+}
+
 } // namespace
 
 CaseConfig parse_case_text(const std::string& text, const std::string& file_name) {
+    check_is_case_text(text, file_name);
     return Loader(file_name).run(text);
 }
 
@@ -490,14 +600,25 @@ CaseConfig load_case_file(const std::string& path) {
         fail("cannot open the case file: no such file");
     if (std::filesystem::is_directory(status))
         fail("cannot open the case file: it is a directory");
+    if (std::filesystem::is_regular_file(status)) {
+        const auto size = std::filesystem::file_size(path, ec);
+        if (!ec && size > max_case_file_bytes)
+            fail(too_large_message(byte_size(size)));
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in)
         fail(std::string("cannot open the case file: ") + std::strerror(errno));
-    std::ostringstream text;
-    text << in.rdbuf();
+    // Read at most the limit (and one chunk): a device or a pipe may never end.
+    std::string text;
+    std::array<char, 1 << 16> chunk;
+    while (in.read(chunk.data(), chunk.size()) || in.gcount() > 0) {
+        text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+        if (text.size() > max_case_file_bytes)
+            fail(too_large_message("more than " + byte_size(max_case_file_bytes)));
+    }
     if (in.bad())
         fail("cannot read the case file");
-    return parse_case_text(text.str(), path);
+    return parse_case_text(text, path);
 }
 
 } // namespace hfdem

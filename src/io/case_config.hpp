@@ -3,6 +3,7 @@
 #include "model/material.hpp"
 #include "packing/packing.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -62,11 +63,18 @@ struct CaseConfig {
     CheckpointConfig checkpoint;
 };
 
+// The largest case file the loader reads. A case file is a page of keys (a few KiB);
+// a file near this size is something else (a wrong path, a data file), and refusing
+// it before parsing bounds what a wrong path costs in time and memory.
+inline constexpr std::size_t max_case_file_bytes = std::size_t{4} << 20; // 4 MiB
+
 // Loads and validates a case file. Throws InputError listing every problem of the
 // file (file, line, key, value, what was expected); unknown keys name the nearest
 // valid key.
 CaseConfig load_case_file(const std::string& path);
-// Same, from text; `file_name` is used in the messages.
+// Same, from text; `file_name` is used in the messages. Text over max_case_file_bytes,
+// and text that is not UTF-8 TOML (a binary file, UTF-16) or that the TOML library
+// cannot read safely (screen_case_text) are refused before parsing.
 CaseConfig parse_case_text(const std::string& text, const std::string& file_name);
 
 } // namespace hfdem
