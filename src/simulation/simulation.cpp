@@ -59,9 +59,13 @@ void Simulation::bond_touching_pairs(double tolerance) {
     }
     bond_incidence_.build(particles_.size(), bonds_);
     bond_forces_.assign(bonds_.size(), PairForce{});
+    build_bonded_partners();
+    neighbours_stale_ = true;
+}
 
-    // Sorted partner lists: pairs is sorted by (i, j), so each i's partners j > i come
-    // in order; add the mirrored entries and sort each row.
+void Simulation::build_bonded_partners() {
+    // Sorted partner lists of every bond record, intact or broken: count, prefix-sum,
+    // fill, then sort each row.
     const std::size_t n = particles_.size();
     bonded_offsets_.assign(n + 1, 0);
     for (const auto& b : bonds_) {
@@ -79,7 +83,6 @@ void Simulation::bond_touching_pairs(double tolerance) {
     for (std::size_t k = 0; k < n; ++k)
         std::sort(bonded_partners_.begin() + bonded_offsets_[k],
                   bonded_partners_.begin() + bonded_offsets_[k + 1]);
-    neighbours_stale_ = true;
 }
 
 double Simulation::stable_time_step() {

@@ -10,6 +10,7 @@
 #include "model/material.hpp"
 #include "model/particles.hpp"
 #include "model/walls.hpp"
+#include "simulation/simulation_state.hpp"
 
 #include <cstdint>
 #include <utility>
@@ -43,6 +44,12 @@ class Simulation {
 
     void step();
     void run(std::int64_t steps);
+
+    // The whole mutable state, as plain data (for checkpoints), and back: after
+    // restore(state()) the simulation continues bit-identically. restore() checks the
+    // records against each other and throws std::invalid_argument when they disagree.
+    SimulationState state() const;
+    void restore(const SimulationState& state);
 
     Particles& particles() { return particles_; }
     const Particles& particles() const { return particles_; }
@@ -83,6 +90,7 @@ class Simulation {
     void record_broken_bonds();
 
     void rebuild_neighbours();
+    void build_bonded_partners();
 
     Particles particles_;
     Walls walls_;
