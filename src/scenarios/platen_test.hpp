@@ -1,6 +1,7 @@
 #pragma once
 
 #include "io/case_config.hpp"
+#include "scenarios/platen_recorder.hpp"
 #include "scenarios/scenario_result.hpp"
 
 #include <cstdint>
@@ -8,20 +9,6 @@
 #include <vector>
 
 namespace hfdem {
-
-// One sample of a platen test (UCS or Brazilian).
-struct PlatenSample {
-    std::int64_t step = 0;
-    double time = 0.0;
-    double axial_strain = 0.0;   // platen closure / initial height, compression positive
-    double lateral_strain = 0.0; // width change / initial width, expansion positive
-    double platen_force = 0.0;   // mean of the two platens' normal forces, N
-    double axial_stress = 0.0;   // platen force / (initial width x t), Pa
-    std::int64_t cracks_tensile = 0;
-    std::int64_t cracks_shear = 0;
-    double kinetic_energy = 0.0;
-    std::int64_t intact_bonds = 0;
-};
 
 // A specimen squeezed between a fixed bottom platen and a top platen moving down at
 // strain_rate x height, with no side walls; it stops once the stress has fallen below

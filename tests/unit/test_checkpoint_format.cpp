@@ -1,0 +1,349 @@
+// The checkpoint format (io/checkpoint.hpp) and the simulation's state round trip:
+// exact round trips, and every damaged or foreign file refused with its reason.
+#include "io/case_config.hpp"
+#include "io/checkpoint.hpp"
+#include "simulation/simulation.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <gtest/gtest.h>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+using namespace hfdem;
+
+namespace {
+
+// Six bonded particles in a 3 x 2 block between a fixed bottom platen and a top platen
+// moving down, and a loose seventh particle just out of bonding reach of the block
+// (a contact record, not a bond).
+Simulation small_simulation() {
+    const double r = 1e-3;
+    Particles p;
+    for (int row = 0; row < 2; ++row)
+        for (int col = 0; col < 3; ++col)
+            p.add({2.0 * r * col, 2.0 * r * row}, r, 2620.0, 1.0);
+    p.add({6.0 * r + 0.2 * r, 0.0}, r, 2620.0, 1.0); // gap 0.2 r: a candidate contact
+    Walls walls;
+    walls[WallSide::bottom].active = true;
+    walls[WallSide::bottom].position = -r;
+    walls[WallSide::bottom].length = 8.0 * r;
+    walls[WallSide::top].active = true;
+    walls[WallSide::top].position = 3.0 * r;
+    walls[WallSide::top].length = 8.0 * r;
+    walls[WallSide::top].control = WallControl::velocity;
+    walls[WallSide::top].inward_velocity = 0.5;
+    MechanicsParameters parameters;
+    parameters.neighbour_skin = 0.5 * r;
+    Simulation sim(std::move(p), walls, parameters);
+    sim.bond_touching_pairs(0.01 * r);
+    sim.set_time_step(0.5 * sim.stable_time_step());
+    return sim;
+}
+
+Checkpoint checkpoint_of(const Simulation& sim) {
+    Checkpoint c;
+    c.case_fingerprint = 0x0123456789abcdefull;
+    c.hfdem_version = "test";
+    c.simulation = sim.state();
+    c.recorder.height0 = 4e-3;
+    c.recorder.width0 = 4e-3;
+    c.recorder.loaded_width = 6e-3;
+    c.recorder.gauge_left = {0, 3};
+    c.recorder.gauge_right = {2, 5};
+    c.recorder.porosity = 0.2;
+    c.recorder.stable_time_step = 1e-8;
+    PlatenSample s;
+    s.step = 10;
+    s.time = 1e-7;
+    s.axial_strain = 1e-4;
+    s.lateral_strain = -0.0; // signed zero
+    s.platen_force = 123.25;
+    s.axial_stress = std::numeric_limits<double>::denorm_min();
+    s.cracks_tensile = 3;
+    s.cracks_shear = -1;
+    s.kinetic_energy = std::numeric_limits<double>::infinity();
+    s.intact_bonds = 7;
+    c.recorder.samples = {PlatenSample{}, s};
+    c.recorder.peak_index = 1;
+    c.recorder.peak_stress = 2.5e6;
+    c.recorder.stop_reason = "stress fell";
+    c.recorder.wall_seconds = 12.5;
+    return c;
+}
+
+const std::string file = "dir/checkpoint.bin";
+
+std::string refusal(const std::string& bytes, std::uint64_t fingerprint = 0x0123456789abcdefull) {
+    try {
+        decode_checkpoint(bytes, fingerprint, file);
+    } catch (const CheckpointError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+std::uint64_t bits(double v) {
+    return std::bit_cast<std::uint64_t>(v);
+}
+
+} // namespace
+
+TEST(Fnv1a64, MatchesThePublishedTestVectors) {
+    EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ull);
+    EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+    EXPECT_EQ(fnv1a64("foobar"), 0x85944171f73967e8ull);
+}
+
+TEST(CheckpointFormat, HeaderLayoutIsAsDocumented) {
+    Simulation sim = small_simulation();
+    const std::string bytes = encode_checkpoint(checkpoint_of(sim));
+    ASSERT_GT(bytes.size(), checkpoint_header_size + checkpoint_checksum_size);
+    EXPECT_EQ(bytes.substr(0, 8), "HFDEMCKP");
+    EXPECT_EQ(static_cast<unsigned char>(bytes[8]), checkpoint_format_version); // LE u32
+    EXPECT_EQ(bytes[9], 0);
+    EXPECT_EQ(static_cast<unsigned char>(bytes[16]), 0xefu); // fingerprint, LE
+    EXPECT_EQ(static_cast<unsigned char>(bytes[23]), 0x01u);
+    std::uint64_t payload = 0, checksum = 0;
+    for (int b = 7; b >= 0; --b) {
+        payload =
+            (payload << 8) | static_cast<unsigned char>(bytes[24 + static_cast<std::size_t>(b)]);
+        checksum = (checksum << 8) | static_cast<unsigned char>(
+                                         bytes[bytes.size() - 8 + static_cast<std::size_t>(b)]);
+    }
+    EXPECT_EQ(payload, bytes.size() - checkpoint_header_size - checkpoint_checksum_size);
+    EXPECT_EQ(checksum, fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8)));
+}
+
+TEST(CheckpointFormat, RoundTripIsExact) {
+    Simulation sim = small_simulation();
+    sim.run(40);
+    Checkpoint original = checkpoint_of(sim);
+    // Values a text format would lose.
+    original.simulation.particles.rotation[1] = -0.0;
+    original.simulation.particles.spin[2] = std::numeric_limits<double>::quiet_NaN();
+    original.simulation.particles.moment[3] = 0x1.23456789abcdfp-1000;
+    ASSERT_FALSE(original.simulation.bonds.empty());
+    ASSERT_FALSE(original.simulation.contacts.empty());
+    ASSERT_FALSE(original.simulation.wall_contacts.empty());
+    Crack crack;
+    crack.step = 17;
+    crack.position = {1e-3, -2e-3};
+    crack.mode = CrackMode::shear;
+    crack.criterion = FailureCriterion::shear;
+    crack.energy = 1.0 / 3.0;
+    crack.particle_i = 1;
+    crack.particle_j = 4;
+    crack.bond = 2;
+    original.simulation.cracks.push_back(crack);
+
+    const std::string bytes = encode_checkpoint(original);
+    const Checkpoint back = decode_checkpoint(bytes, original.case_fingerprint, file);
+    // Every field is written (the codec's static_asserts tie it to the records), so
+    // encoding the decoded checkpoint again gives the same bytes only if nothing changed.
+    EXPECT_EQ(encode_checkpoint(back), bytes);
+
+    const SimulationState& a = original.simulation;
+    const SimulationState& b = back.simulation;
+    EXPECT_EQ(back.hfdem_version, "test");
+    ASSERT_EQ(b.particles.size(), a.particles.size());
+    for (std::size_t k = 0; k < a.particles.size(); ++k) {
+        EXPECT_EQ(bits(b.particles.position[k].x), bits(a.particles.position[k].x));
+        EXPECT_EQ(bits(b.particles.velocity[k].y), bits(a.particles.velocity[k].y));
+        EXPECT_EQ(bits(b.particles.force[k].x), bits(a.particles.force[k].x));
+        EXPECT_EQ(bits(b.particles.rotation[k]), bits(a.particles.rotation[k]));
+        EXPECT_EQ(bits(b.particles.spin[k]), bits(a.particles.spin[k]));
+        EXPECT_EQ(bits(b.particles.moment[k]), bits(a.particles.moment[k]));
+        EXPECT_EQ(bits(b.particles.mass[k]), bits(a.particles.mass[k]));
+    }
+    EXPECT_TRUE(std::signbit(b.particles.rotation[1]));
+    EXPECT_TRUE(std::isnan(b.particles.spin[2]));
+    ASSERT_EQ(b.bonds.size(), a.bonds.size());
+    for (std::size_t k = 0; k < a.bonds.size(); ++k) {
+        EXPECT_EQ(b.bonds[k].i, a.bonds[k].i);
+        EXPECT_EQ(b.bonds[k].j, a.bonds[k].j);
+        EXPECT_EQ(bits(b.bonds[k].shear_force), bits(a.bonds[k].shear_force));
+        EXPECT_EQ(bits(b.bonds[k].moment), bits(a.bonds[k].moment));
+        EXPECT_EQ(b.bonds[k].intact, a.bonds[k].intact);
+    }
+    ASSERT_EQ(b.contacts.size(), a.contacts.size());
+    EXPECT_EQ(bits(b.contacts[0].shear_force), bits(a.contacts[0].shear_force));
+    ASSERT_EQ(b.wall_contacts.size(), a.wall_contacts.size());
+    EXPECT_EQ(b.wall_contacts[0].side, a.wall_contacts[0].side);
+    ASSERT_EQ(b.cracks.size(), 1u);
+    EXPECT_EQ(b.cracks[0].mode, CrackMode::shear);
+    EXPECT_EQ(b.cracks[0].bond, 2);
+    EXPECT_EQ(bits(b.cracks[0].energy), bits(1.0 / 3.0));
+    EXPECT_EQ(b.walls[WallSide::top].control, WallControl::velocity);
+    EXPECT_EQ(bits(b.walls[WallSide::top].position), bits(a.walls[WallSide::top].position));
+    EXPECT_EQ(b.step, 40);
+    EXPECT_EQ(bits(b.time), bits(a.time));
+    EXPECT_EQ(bits(b.time_step), bits(a.time_step));
+    EXPECT_EQ(b.neighbours_stale, a.neighbours_stale);
+    EXPECT_EQ(b.neighbour_rebuilds, a.neighbour_rebuilds);
+    EXPECT_EQ(b.position_at_rebuild.size(), a.position_at_rebuild.size());
+    EXPECT_EQ(b.wall_position_at_rebuild, a.wall_position_at_rebuild);
+    EXPECT_EQ(b.bond_forces.size(), a.bond_forces.size());
+
+    const PlatenRecorder& r = back.recorder;
+    EXPECT_EQ(r.gauge_left, original.recorder.gauge_left);
+    EXPECT_EQ(r.gauge_right, original.recorder.gauge_right);
+    ASSERT_EQ(r.samples.size(), 2u);
+    EXPECT_TRUE(std::signbit(r.samples[1].lateral_strain));
+    EXPECT_EQ(r.samples[1].axial_stress, std::numeric_limits<double>::denorm_min());
+    EXPECT_EQ(r.samples[1].kinetic_energy, std::numeric_limits<double>::infinity());
+    EXPECT_EQ(r.samples[1].cracks_shear, -1);
+    EXPECT_EQ(r.peak_index, 1u);
+    EXPECT_EQ(r.stop_reason, "stress fell");
+    EXPECT_EQ(r.wall_seconds, 12.5);
+}
+
+// Every byte of the header and of the checksum, and every 5th of the payload (FNV-1a
+// detects any single changed byte: each step of it is a bijection of its state).
+bool sampled(std::size_t k, std::size_t size) {
+    return k < checkpoint_header_size || k + checkpoint_checksum_size >= size || k % 5 == 0;
+}
+
+TEST(CheckpointFormat, FlippedBytesAnywhereAreRefused) {
+    Simulation sim = small_simulation();
+    sim.run(5);
+    const std::string bytes = encode_checkpoint(checkpoint_of(sim));
+    for (std::size_t k = 0; k < bytes.size(); ++k) {
+        if (!sampled(k, bytes.size()))
+            continue;
+        std::string damaged = bytes;
+        damaged[k] = static_cast<char>(damaged[k] ^ 0x10);
+        const std::string message = refusal(damaged);
+        ASSERT_NE(message, "") << "byte " << k << " flipped, yet the checkpoint was accepted";
+        EXPECT_NE(message.find(file), std::string::npos) << message;
+        if (k >= checkpoint_header_size) {
+            EXPECT_NE(message.find("checksum mismatch"), std::string::npos) << k << ": " << message;
+        }
+    }
+}
+
+TEST(CheckpointFormat, TruncationsAnywhereAreRefused) {
+    Simulation sim = small_simulation();
+    const std::string bytes = encode_checkpoint(checkpoint_of(sim));
+    for (std::size_t size = 0; size < bytes.size(); ++size) {
+        if (!sampled(size, bytes.size()))
+            continue;
+        const std::string message = refusal(bytes.substr(0, size));
+        ASSERT_NE(message.find("truncated"), std::string::npos) << size << ": " << message;
+        EXPECT_NE(message.find(file), std::string::npos);
+    }
+}
+
+TEST(CheckpointFormat, NamesTheReasonOfEachRefusal) {
+    Simulation sim = small_simulation();
+    const std::string bytes = encode_checkpoint(checkpoint_of(sim));
+
+    EXPECT_NE(refusal("PNG\x0d\x0a not a checkpoint at all, but long enough to hold a header")
+                  .find("not an hfdem checkpoint"),
+              std::string::npos);
+    EXPECT_NE(refusal(bytes + "x").find("follow the checksum"), std::string::npos);
+    EXPECT_NE(refusal(bytes, 42).find("written for another case"), std::string::npos);
+
+    // Another format version: refused for the version, before the checksum is looked at.
+    std::string newer = bytes;
+    newer[8] = static_cast<char>(checkpoint_format_version + 1);
+    EXPECT_NE(refusal(newer).find("format version 2, but this hfdem reads version 1"),
+              std::string::npos)
+        << refusal(newer);
+
+    // A payload that passes the checksum but breaks the format: a wall control of 7.
+    Checkpoint odd = checkpoint_of(sim);
+    odd.simulation.walls[WallSide::left].control = static_cast<WallControl>(7);
+    EXPECT_NE(refusal(encode_checkpoint(odd)).find("malformed payload: wall control 7"),
+              std::string::npos);
+    Checkpoint bad_peak = checkpoint_of(sim);
+    bad_peak.recorder.peak_index = 5;
+    EXPECT_NE(refusal(encode_checkpoint(bad_peak)).find("peak sample 5"), std::string::npos);
+}
+
+TEST(CaseFingerprint, ChangesWithThePhysicsOnly) {
+    CaseConfig base;
+    const std::uint64_t reference = case_fingerprint(base);
+    EXPECT_EQ(case_fingerprint(base), reference);
+
+    CaseConfig seed = base;
+    seed.packing.seed += 1;
+    EXPECT_NE(case_fingerprint(seed), reference);
+    CaseConfig modulus = base;
+    modulus.rock.young_modulus = std::nextafter(modulus.rock.young_modulus, 1e300); // one ulp
+    EXPECT_NE(case_fingerprint(modulus), reference);
+    CaseConfig output = base;
+    output.output.interval_steps += 1; // samples (and the stop test) fall elsewhere
+    EXPECT_NE(case_fingerprint(output), reference);
+    CaseConfig step = base;
+    step.time.time_step = 1e-8;
+    EXPECT_NE(case_fingerprint(step), reference);
+
+    CaseConfig cosmetic = base;
+    cosmetic.title = "another title";
+    cosmetic.source_file = "elsewhere.toml";
+    cosmetic.checkpoint.interval_steps = 1000;
+    cosmetic.checkpoint.interval_wall_s = 1.0;
+    EXPECT_EQ(case_fingerprint(cosmetic), reference);
+}
+
+TEST(SimulationState, RestoredSimulationContinuesBitIdentically) {
+    Simulation original = small_simulation();
+    original.run(60);
+    const Checkpoint saved = checkpoint_of(original);
+    const Checkpoint decoded =
+        decode_checkpoint(encode_checkpoint(saved), saved.case_fingerprint, file);
+
+    Simulation restored(Particles{}, Walls{}, original.parameters());
+    restored.restore(decoded.simulation);
+    EXPECT_EQ(encode_checkpoint(checkpoint_of(restored)), encode_checkpoint(saved));
+
+    original.run(200);
+    restored.run(200);
+    EXPECT_EQ(restored.step_count(), 260);
+    EXPECT_EQ(encode_checkpoint(checkpoint_of(restored)),
+              encode_checkpoint(checkpoint_of(original)));
+    // It moved: the comparison is not of two frozen states.
+    EXPECT_NE(encode_checkpoint(checkpoint_of(original)), encode_checkpoint(saved));
+}
+
+TEST(SimulationState, InconsistentStatesAreRefusedAndLeaveTheSimulationAsItWas) {
+    Simulation sim = small_simulation();
+    sim.run(10);
+    const std::string before = encode_checkpoint(checkpoint_of(sim));
+    const SimulationState good = sim.state();
+
+    const auto refused = [&](SimulationState s, const char* fragment) {
+        try {
+            sim.restore(s);
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+            EXPECT_EQ(encode_checkpoint(checkpoint_of(sim)), before);
+            return;
+        }
+        ADD_FAILURE() << "accepted a state with " << fragment;
+    };
+    SimulationState s = good;
+    s.bonds[0].j = 99;
+    refused(s, "bond 0 names particle 99");
+    s = good;
+    s.particles.spin.pop_back();
+    refused(s, "particle arrays differ");
+    s = good;
+    s.contacts.push_back(s.contacts.front());
+    s.contact_forces.push_back({});
+    refused(s, "not sorted");
+    s = good;
+    s.contacts.insert(s.contacts.begin(), Contact{good.bonds[0].i, good.bonds[0].j});
+    s.contact_forces.push_back({});
+    refused(s, "bonded pair");
+    s = good;
+    s.bond_forces.pop_back();
+    refused(s, "do not match");
+    s = good;
+    s.position_at_rebuild.clear();
+    s.neighbours_stale = false;
+    refused(s, "never built");
+}
