@@ -6,9 +6,16 @@
 
 namespace hfdem {
 
-// Creates `dir` if needed. Refuses (std::runtime_error) a non-empty directory unless
-// `overwrite` is set, so a finished run is never clobbered by accident.
-void prepare_output_directory(const std::filesystem::path& dir, bool overwrite);
+enum class OutputMode {
+    fresh,     // a new or empty directory only: a finished run is never clobbered by accident
+    overwrite, // any directory; a previous run's checkpoint is removed (it is not this run's)
+    resume,    // the directory of an earlier run of the case, holding its checkpoint
+};
+
+// Readies `dir` for a run. fresh: creates it if needed, refuses (std::runtime_error)
+// a non-empty one. overwrite: creates it if needed, removes DIR/checkpoint.bin.
+// resume: `dir` must hold checkpoint.bin, else CheckpointError (io/checkpoint.hpp).
+void prepare_output_directory(const std::filesystem::path& dir, OutputMode mode);
 
 // Writes summary.json, timeseries.csv, cracks.csv, particles.csv and bonds.csv, each
 // atomically.

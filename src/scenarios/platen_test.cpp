@@ -2,8 +2,11 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "core/stop_signal.hpp"
 #include "hfdem/version.hpp"
+#include "io/checkpoint.hpp"
 #include "scenarios/specimen_setup.hpp"
+#include "simulation/numerical_guard.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,7 +14,9 @@
 #include <fmt/format.h>
 #include <iostream>
 #include <iterator>
+#include <memory>
 #include <omp.h>
+#include <stdexcept>
 
 namespace hfdem {
 
@@ -90,62 +95,161 @@ ElasticFit fit_elastic(const std::vector<PlatenSample>& samples, std::size_t pea
     return fit;
 }
 
-PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& options) {
-    const auto wall_start = std::chrono::steady_clock::now();
-    omp_set_num_threads(options.threads);
-    // Platens only: bottom fixed, top moving; no side walls (no confinement).
-    Specimen specimen = build_specimen(config, {false, false, true, true});
-    Simulation& sim = *specimen.simulation;
-    Wall& top = sim.walls()[WallSide::top];
-    Wall& bottom = sim.walls()[WallSide::bottom];
-    const double height0 = top.position - bottom.position;
-    top.control = WallControl::velocity;
-    top.inward_velocity = config.loading.strain_rate * height0;
-    bottom.control = WallControl::fixed;
+namespace {
+// Between two looks at the stop request the loop runs a burst of steps, sized to take
+// about this long, so that a signal is answered within a fraction of a second.
+constexpr double burst_seconds_low = 0.05, burst_seconds_high = 0.2;
+constexpr std::int64_t first_burst_steps = 16;
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Loading geometry measured once on the bonded specimen, before any step.
+void measure_reference(const Simulation& sim, const CaseConfig& config, PlatenRecorder& rec) {
     const Particles& p = sim.particles();
+    rec.height0 = sim.walls()[WallSide::top].position - sim.walls()[WallSide::bottom].position;
     const LateralGauge gauge = make_gauge(p, 0.5 * config.packing.radius_min);
-    const double width0 = gauge.width(p);
+    rec.gauge_left = gauge.left;
+    rec.gauge_right = gauge.right;
+    rec.width0 = gauge.width(p);
     double x_lo = 1e300, x_hi = -1e300;
     for (std::size_t k = 0; k < p.size(); ++k) {
         x_lo = std::min(x_lo, p.position[k].x - p.radius[k]);
         x_hi = std::max(x_hi, p.position[k].x + p.radius[k]);
     }
-    const double loaded_width = x_hi - x_lo; // specimen width carrying the platen force
-    const double thickness = config.rock.thickness;
+    rec.loaded_width = x_hi - x_lo; // specimen width carrying the platen force
+}
 
-    PlatenTestRun run;
-    auto sample = [&]() {
-        PlatenSample s;
-        s.step = sim.step_count();
-        s.time = sim.time();
-        s.axial_strain = (height0 - (top.position - bottom.position)) / height0;
-        s.lateral_strain = (gauge.width(p) - width0) / width0;
-        s.platen_force = 0.5 * (top.normal_force + bottom.normal_force);
-        s.axial_stress = s.platen_force / (loaded_width * thickness);
-        for (const auto& c : sim.cracks())
-            (c.mode == CrackMode::tensile ? s.cracks_tensile : s.cracks_shear)++;
-        s.kinetic_energy = sim.kinetic_energy();
-        s.intact_bonds = static_cast<std::int64_t>(sim.intact_bond_count());
-        return s;
+PlatenSample take_sample(const Simulation& sim, const PlatenRecorder& rec,
+                         const LateralGauge& gauge, double thickness) {
+    const Wall& top = sim.walls()[WallSide::top];
+    const Wall& bottom = sim.walls()[WallSide::bottom];
+    PlatenSample s;
+    s.step = sim.step_count();
+    s.time = sim.time();
+    s.axial_strain = (rec.height0 - (top.position - bottom.position)) / rec.height0;
+    s.lateral_strain = (gauge.width(sim.particles()) - rec.width0) / rec.width0;
+    s.platen_force = 0.5 * (top.normal_force + bottom.normal_force);
+    s.axial_stress = s.platen_force / (rec.loaded_width * thickness);
+    for (const auto& c : sim.cracks())
+        (c.mode == CrackMode::tensile ? s.cracks_tensile : s.cracks_shear)++;
+    s.kinetic_energy = sim.kinetic_energy();
+    s.intact_bonds = static_cast<std::int64_t>(sim.intact_bond_count());
+    return s;
+}
+
+void throw_if_unhealthy(const Simulation& sim, const HealthLimits& limits) {
+    if (const auto diagnosis = check_numerical_health(sim, limits))
+        throw SimulationError(diagnosis->message());
+}
+} // namespace
+
+PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& options) {
+    const auto session_start = std::chrono::steady_clock::now();
+    omp_set_num_threads(options.threads);
+    const std::uint64_t fingerprint = case_fingerprint(config);
+
+    std::unique_ptr<Simulation> owned;
+    PlatenRecorder rec;
+    if (options.resume) {
+        Checkpoint checkpoint = read_checkpoint(options.checkpoint_file, fingerprint);
+        owned = std::make_unique<Simulation>(Particles{}, Walls{}, mechanics_parameters(config));
+        try {
+            owned->restore(checkpoint.simulation);
+        } catch (const std::invalid_argument& e) {
+            throw CheckpointError(fmt::format("checkpoint {} refused: {}",
+                                              options.checkpoint_file.string(), e.what()));
+        }
+        rec = std::move(checkpoint.recorder);
+        if (rec.samples.empty())
+            throw CheckpointError(fmt::format("checkpoint {} refused: it holds no samples",
+                                              options.checkpoint_file.string()));
+        if (checkpoint.hfdem_version != version_string)
+            std::cerr << fmt::format("hfdem: warning: the checkpoint was written by hfdem {}, "
+                                     "this is hfdem {}; the results may differ from those of an "
+                                     "uninterrupted run\n",
+                                     checkpoint.hfdem_version, version_string);
+        if (!options.quiet)
+            std::cerr << fmt::format(
+                "[{}] resuming from {} at step {} (t = {:.6g} s)\n", scenario_name(config.scenario),
+                options.checkpoint_file.string(), owned->step_count(), owned->time());
+    } else {
+        // Platens only: bottom fixed, top moving; no side walls (no confinement).
+        Specimen specimen = build_specimen(config, {false, false, true, true});
+        owned = std::move(specimen.simulation);
+        Wall& top = owned->walls()[WallSide::top];
+        Wall& bottom = owned->walls()[WallSide::bottom];
+        top.control = WallControl::velocity;
+        top.inward_velocity =
+            config.loading.strain_rate * (top.position - bottom.position); // strain rate x h0
+        bottom.control = WallControl::fixed;
+        measure_reference(*owned, config, rec);
+        rec.porosity = specimen.packing.porosity;
+        rec.stable_time_step = specimen.stable_time_step;
+    }
+    Simulation& sim = *owned;
+    const LateralGauge gauge{rec.gauge_left, rec.gauge_right};
+    const double thickness = config.rock.thickness;
+    if (rec.samples.empty())
+        rec.samples.push_back(take_sample(sim, rec, gauge, thickness));
+    const HealthLimits limits = platen_health_limits(sim);
+    const std::int64_t session_first_step = sim.step_count();
+
+    // Checkpoints: only at the end of an output interval, after the health check, so
+    // a checkpoint always holds a state that passed it.
+    auto last_checkpoint_time = session_start;
+    std::int64_t last_checkpoint_step = sim.step_count();
+    const auto write_checkpoint_now = [&] {
+        if (options.checkpoint_file.empty())
+            return;
+        Checkpoint checkpoint;
+        checkpoint.case_fingerprint = fingerprint;
+        checkpoint.hfdem_version = version_string;
+        checkpoint.simulation = sim.state();
+        checkpoint.recorder = rec;
+        checkpoint.recorder.wall_seconds = rec.wall_seconds + seconds_since(session_start);
+        write_checkpoint(options.checkpoint_file, checkpoint);
+        last_checkpoint_time = std::chrono::steady_clock::now();
+        last_checkpoint_step = sim.step_count();
+    };
+    const auto checkpoint_due = [&] {
+        const CheckpointConfig& c = config.checkpoint;
+        return (c.interval_steps > 0 &&
+                sim.step_count() - last_checkpoint_step >= c.interval_steps) ||
+               (c.interval_wall_s > 0.0 &&
+                seconds_since(last_checkpoint_time) >= c.interval_wall_s);
     };
 
     const std::int64_t interval = config.output.interval_steps;
-    double peak = 0.0;
-    auto last_progress = wall_start;
-    run.samples.push_back(sample());
-    while (true) {
-        sim.run(interval);
-        PlatenSample s = sample();
-        if (!std::isfinite(s.axial_stress) || !std::isfinite(s.kinetic_energy))
-            throw SimulationError(fmt::format(
-                "non-finite state at step {} (stress {}, kinetic energy {}): the time step "
-                "{:.3g} s is likely too large for the stiffness and damping",
-                s.step, s.axial_stress, s.kinetic_energy, sim.time_step()));
-        run.samples.push_back(s);
-        if (s.axial_stress > peak) {
-            peak = s.axial_stress;
-            run.peak_index = run.samples.size() - 1;
+    std::int64_t burst = std::min(interval, first_burst_steps);
+    int stop_signal = 0;
+    auto last_progress = session_start;
+    while (rec.stop_reason.empty()) {
+        // Advance to the next sample in bursts; a burst only decides when the stop
+        // request is looked at, never what is computed.
+        const std::int64_t next_sample = rec.samples.back().step + interval;
+        while (sim.step_count() < next_sample) {
+            const std::int64_t steps = std::min(burst, next_sample - sim.step_count());
+            const auto burst_start = std::chrono::steady_clock::now();
+            sim.run(steps);
+            const double seconds = seconds_since(burst_start);
+            if (seconds < burst_seconds_low && steps == burst)
+                burst = std::min(2 * burst, interval);
+            else if (seconds > burst_seconds_high)
+                burst = std::max<std::int64_t>(1, burst / 2);
+            if (options.stop_signal && (stop_signal = options.stop_signal()) != 0)
+                break;
+        }
+        if (stop_signal != 0)
+            break;
+
+        throw_if_unhealthy(sim, limits); // the last checkpoint stays the last good state
+        const PlatenSample s = take_sample(sim, rec, gauge, thickness);
+        rec.samples.push_back(s);
+        if (s.axial_stress > rec.peak_stress) {
+            rec.peak_stress = s.axial_stress;
+            rec.peak_index = rec.samples.size() - 1;
         }
         const auto now = std::chrono::steady_clock::now();
         if (!options.quiet && now - last_progress > std::chrono::seconds(5)) {
@@ -153,29 +257,39 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
             std::cerr << fmt::format("[{}] step {} strain {:.4f} % stress {:.2f} MPa (peak "
                                      "{:.2f}) cracks {}+{}\n",
                                      scenario_name(config.scenario), s.step, 100.0 * s.axial_strain,
-                                     s.axial_stress / mpa, peak / mpa, s.cracks_tensile,
+                                     s.axial_stress / mpa, rec.peak_stress / mpa, s.cracks_tensile,
                                      s.cracks_shear);
         }
         // Post-peak: the stress is below the fraction of the peak AND the platen has gone
         // on past the peak strain, so a local break at a platen contact (a dip the
         // specimen recovers from) does not end the test.
-        const double peak_strain = run.samples[run.peak_index].axial_strain;
+        const double peak = rec.peak_stress;
+        const double peak_strain = rec.samples[rec.peak_index].axial_strain;
         if (peak > 0.0 && s.axial_stress < config.loading.stop_fraction_of_peak * peak &&
-            s.axial_strain > (1.0 + config.loading.stop_strain_beyond_peak) * peak_strain) {
-            run.stop_reason = fmt::format(
+            s.axial_strain > (1.0 + config.loading.stop_strain_beyond_peak) * peak_strain)
+            rec.stop_reason = fmt::format(
                 "stress fell below {} x peak, {} x peak strain past the peak",
                 config.loading.stop_fraction_of_peak, config.loading.stop_strain_beyond_peak);
-            break;
-        }
-        if (s.axial_strain >= config.loading.max_strain) {
-            run.stop_reason = "axial strain reached loading.max_strain";
-            break;
-        }
+        else if (s.axial_strain >= config.loading.max_strain)
+            rec.stop_reason = "axial strain reached loading.max_strain";
+        else if (checkpoint_due())
+            write_checkpoint_now();
     }
-    const double wall_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (stop_signal != 0)
+        throw_if_unhealthy(sim, limits); // never checkpoint a state that went bad
+    // At the end (the final state) or on a stop request (the state of this step).
+    write_checkpoint_now();
+    const double wall_seconds = rec.wall_seconds + seconds_since(session_start);
 
+    PlatenTestRun run;
+    run.samples = rec.samples;
+    run.peak_index = rec.peak_index;
+    run.stop_reason = stop_signal != 0
+                          ? fmt::format("interrupted by {} at step {}",
+                                        stop_signal_name(stop_signal), sim.step_count())
+                          : rec.stop_reason;
     ScenarioResult& r = run.result;
+    r.stop_signal = stop_signal;
     const PlatenSample& last = run.samples.back();
     double energy_tensile = 0.0, energy_shear = 0.0;
     for (const auto& c : sim.cracks())
@@ -185,15 +299,17 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
     r.summary["hfdem_version"] = version_string;
     r.summary["particles"] = sim.particles().size();
     r.summary["bonds"] = sim.bonds().size();
-    r.summary["porosity"] = specimen.packing.porosity;
+    r.summary["porosity"] = rec.porosity;
     r.summary["steps"] = sim.step_count();
     r.summary["time_step_s"] = sim.time_step();
-    r.summary["stable_time_step_s"] = specimen.stable_time_step;
+    r.summary["stable_time_step_s"] = rec.stable_time_step;
     r.summary["simulated_time_s"] = sim.time();
     r.summary["wall_time_s"] = wall_seconds;
     r.summary["threads"] = options.threads;
+    // Of this session: a resumed run counts the steps it did itself.
     r.summary["particle_steps_per_s"] = static_cast<double>(sim.particles().size()) *
-                                        static_cast<double>(sim.step_count()) / wall_seconds;
+                                        static_cast<double>(sim.step_count() - session_first_step) /
+                                        seconds_since(session_start);
     r.summary["density_scaling"] = config.time.density_scaling;
     r.summary["strain_rate_per_s"] = config.loading.strain_rate;
     r.summary["peak_platen_force_n"] = run.samples[run.peak_index].platen_force;
@@ -205,6 +321,7 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
     r.summary["crack_energy_shear_j"] = energy_shear;
     r.summary["neighbour_rebuilds"] = sim.neighbour_rebuilds();
     r.summary["stop_reason"] = run.stop_reason;
+    r.summary["interrupted"] = stop_signal != 0;
     r.timeseries_csv = timeseries_csv(run.samples);
     r.cracks = sim.cracks();
     r.particles = sim.particles();

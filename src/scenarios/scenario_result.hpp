@@ -4,6 +4,8 @@
 #include "model/bonds.hpp"
 #include "model/particles.hpp"
 
+#include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -18,11 +20,22 @@ struct ScenarioResult {
     Particles particles;
     Bonds bonds;
     double thickness = 1.0;
+    // The signal that stopped the run before its end (SIGINT, SIGTERM), 0 when it ran
+    // to its end; the report is then partial and summary["interrupted"] is true.
+    int stop_signal = 0;
 };
 
 struct RunOptions {
     int threads = 1;
     bool quiet = false;
+    // Where the run keeps its checkpoint (DIR/checkpoint.bin); empty: no checkpoints.
+    std::filesystem::path checkpoint_file;
+    // Continue from checkpoint_file instead of starting afresh.
+    bool resume = false;
+    // Asked between bursts of steps (about every 0.1 s): 0 to go on, or the number of
+    // the signal that asks the run to stop (it then checkpoints and reports). Unset:
+    // never stop early.
+    std::function<int()> stop_signal;
 };
 
 } // namespace hfdem

@@ -7,6 +7,17 @@
 
 namespace hfdem {
 
+MechanicsParameters mechanics_parameters(const CaseConfig& config) {
+    MechanicsParameters mechanics;
+    mechanics.rock = config.rock;
+    mechanics.wall = config.wall;
+    mechanics.damping = config.damping;
+    mechanics.neighbour_skin = config.numerics.neighbour_skin_fraction * config.packing.radius_min;
+    mechanics.servo.gain_fraction = config.numerics.servo_gain_fraction;
+    mechanics.servo.max_step = config.numerics.servo_max_step_fraction * config.packing.radius_min;
+    return mechanics;
+}
+
 Specimen build_specimen(const CaseConfig& config, const std::array<bool, 4>& active_walls) {
     Specimen specimen;
     specimen.packing = pack_specimen(config.packing);
@@ -38,15 +49,8 @@ Specimen build_specimen(const CaseConfig& config, const std::array<bool, 4>& act
         w.length = (side == WallSide::left || side == WallSide::right) ? y_hi - y_lo : x_hi - x_lo;
     }
 
-    MechanicsParameters mechanics;
-    mechanics.rock = config.rock;
-    mechanics.wall = config.wall;
-    mechanics.damping = config.damping;
-    mechanics.neighbour_skin = config.numerics.neighbour_skin_fraction * config.packing.radius_min;
-    mechanics.servo.gain_fraction = config.numerics.servo_gain_fraction;
-    mechanics.servo.max_step = config.numerics.servo_max_step_fraction * config.packing.radius_min;
-
-    specimen.simulation = std::make_unique<Simulation>(std::move(particles), walls, mechanics);
+    specimen.simulation =
+        std::make_unique<Simulation>(std::move(particles), walls, mechanics_parameters(config));
     Simulation& sim = *specimen.simulation;
     sim.bond_touching_pairs(config.packing.contact_tolerance);
     specimen.stable_time_step = sim.stable_time_step();

@@ -15,6 +15,9 @@ struct Specimen {
     double stable_time_step = 0.0; // automatic estimate, before the safety factor
 };
 
+// The engine's parameters for the case (materials, damping, skin, servo).
+MechanicsParameters mechanics_parameters(const CaseConfig& config);
+
 // Packs the specimen of the case (spec section 7), turns the disks into particles
 // (masses times the density-scaling factor), places the walls at the specimen's
 // outline (`active` walls only), bonds every touching pair and sets the time step:

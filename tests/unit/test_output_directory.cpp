@@ -1,0 +1,90 @@
+// The output-directory rules (io/output_directory.hpp) and atomic writes.
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/output_directory.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using namespace hfdem;
+
+namespace {
+fs::path scratch(const std::string& name) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("hfdem-outdir-" + std::to_string(::getpid()) + "-" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+void touch(const fs::path& path) {
+    std::ofstream(path) << "x";
+}
+
+std::string message_of(const fs::path& dir, OutputMode mode) {
+    try {
+        prepare_output_directory(dir, mode);
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "";
+}
+} // namespace
+
+TEST(OutputDirectory, FreshRunCreatesOrTakesAnEmptyDirectoryOnly) {
+    const fs::path dir = scratch("fresh");
+    EXPECT_EQ(message_of(dir / "new" / "deeper", OutputMode::fresh), "");
+    EXPECT_TRUE(fs::is_directory(dir / "new" / "deeper"));
+    EXPECT_EQ(message_of(dir / "new" / "deeper", OutputMode::fresh), ""); // empty: fine
+    touch(dir / "new" / "deeper" / "summary.json");
+    const std::string refused = message_of(dir / "new" / "deeper", OutputMode::fresh);
+    EXPECT_NE(refused.find("is not empty"), std::string::npos) << refused;
+    EXPECT_NE(refused.find("--overwrite"), std::string::npos) << refused;
+    EXPECT_NE(refused.find("--resume"), std::string::npos) << refused;
+    touch(dir / "file");
+    EXPECT_NE(message_of(dir / "file", OutputMode::fresh).find("not a directory"),
+              std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST(OutputDirectory, OverwriteRemovesAnEarlierRunsCheckpointOnly) {
+    const fs::path dir = scratch("overwrite");
+    touch(dir / "summary.json");
+    touch(dir / checkpoint_file_name);
+    EXPECT_EQ(message_of(dir, OutputMode::overwrite), "");
+    EXPECT_FALSE(fs::exists(dir / checkpoint_file_name));
+    EXPECT_TRUE(fs::exists(dir / "summary.json"));
+    fs::remove_all(dir);
+}
+
+TEST(OutputDirectory, ResumeNeedsTheDirectoryAndItsCheckpoint) {
+    const fs::path dir = scratch("resume");
+    EXPECT_THROW(prepare_output_directory(dir / "absent", OutputMode::resume), CheckpointError);
+    EXPECT_FALSE(fs::exists(dir / "absent"));
+    const std::string none = message_of(dir, OutputMode::resume);
+    EXPECT_NE(none.find("holds no checkpoint.bin"), std::string::npos) << none;
+    touch(dir / "summary.json");
+    touch(dir / checkpoint_file_name);
+    EXPECT_EQ(message_of(dir, OutputMode::resume), "");
+    EXPECT_TRUE(fs::exists(dir / checkpoint_file_name)); // kept: it is what resumes
+    fs::remove_all(dir);
+}
+
+TEST(AtomicFile, ReplacesTheWholeFileAndLeavesNoTemporary) {
+    const fs::path dir = scratch("atomic");
+    write_file_atomically(dir / "a.txt", "first version, longer than the second\n");
+    write_file_atomically(dir / "a.txt", "second\n");
+    std::ifstream in(dir / "a.txt");
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(text.str(), "second\n");
+    EXPECT_FALSE(fs::exists(dir / "a.txt.tmp"));
+    EXPECT_THROW(write_file_atomically(dir / "missing" / "a.txt", "x"), std::runtime_error);
+    fs::remove_all(dir);
+}

@@ -1,0 +1,352 @@
+// Long runs through the command line: a run killed with SIGTERM and resumed ends with
+// the files of an uninterrupted run, byte for byte; damaged or foreign checkpoints are
+// refused; 1 and 2 threads, and two runs, give the same files.
+#include "io/case_config.hpp"
+#include "io/checkpoint.hpp"
+#include "io/output_directory.hpp"
+#include "scenarios/platen_test.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace hfdem;
+
+namespace {
+
+// A tiny UCS test (about 140 particles; mass scaling makes it quasi-static in ~46000
+// steps, under a second), with a checkpoint every 2000 steps.
+const char* tiny_ucs = R"(scenario = "ucs"
+[specimen]
+outline = "rectangle"
+width_mm = 12.0
+height_mm = 24.0
+radius_min_mm = 0.5
+radius_max_mm = 1.0
+seed = 1
+[time]
+density_scaling = 100.0
+[loading]
+strain_rate_per_s = 3.0
+[output]
+interval_steps = 100
+[checkpoint]
+interval_steps = 2000
+)";
+
+const char* result_files[] = {"timeseries.csv", "cracks.csv", "particles.csv", "bonds.csv"};
+
+struct Outcome {
+    int exit_code;
+    std::string output;
+};
+
+Outcome run_hfdem(const std::string& arguments) {
+    const std::string command = std::string(HFDEM_BINARY) + " " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::string output;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe))
+        output += buffer;
+    const int status = pclose(pipe);
+    return {WEXITSTATUS(status), output};
+}
+
+fs::path scratch(const std::string& name) {
+    fs::path dir = fs::temp_directory_path() / ("hfdem-checkpoint-" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+std::string read(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+void write(const fs::path& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+std::string run_args(const fs::path& case_file, const fs::path& out) {
+    return "run " + case_file.string() + " --quiet --out " + out.string();
+}
+
+// summary.json without the keys that time the run (and `threads` when asked).
+nlohmann::ordered_json untimed_summary(const fs::path& dir, bool drop_threads = false) {
+    auto summary = nlohmann::ordered_json::parse(read(dir / "summary.json"));
+    summary.erase("wall_time_s");
+    summary.erase("particle_steps_per_s");
+    if (drop_threads)
+        summary.erase("threads");
+    return summary;
+}
+
+// The final checkpoint without the wall time it carries: the whole state, bit for bit.
+std::string untimed_checkpoint(const fs::path& dir, const CaseConfig& config) {
+    Checkpoint c = read_checkpoint(dir / checkpoint_file_name, case_fingerprint(config));
+    c.recorder.wall_seconds = 0.0;
+    return encode_checkpoint(c);
+}
+
+void expect_same_results(const fs::path& a, const fs::path& b, const CaseConfig& config,
+                         bool drop_threads = false) {
+    for (const char* name : result_files)
+        EXPECT_TRUE(read(a / name) == read(b / name)) << name << " differs";
+    EXPECT_EQ(untimed_summary(a, drop_threads).dump(2), untimed_summary(b, drop_threads).dump(2));
+    EXPECT_TRUE(untimed_checkpoint(a, config) == untimed_checkpoint(b, config))
+        << "the final states differ";
+}
+
+// Starts hfdem with its output to `log`; returns the child's pid.
+pid_t spawn_hfdem(const std::vector<std::string>& arguments, const fs::path& log) {
+    std::vector<std::string> argv_text = {HFDEM_BINARY};
+    argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_text)
+        argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        ::dup2(fd, STDOUT_FILENO);
+        ::dup2(fd, STDERR_FILENO);
+        ::execv(argv[0], argv.data());
+        ::_exit(127);
+    }
+    return pid;
+}
+
+// Waits (polling) until `path` exists or the child has exited; true if it exists.
+bool wait_for_file(const fs::path& path, pid_t child) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline) {
+        if (fs::exists(path))
+            return true;
+        int status = 0;
+        if (::waitpid(child, &status, WNOHANG) == child)
+            return false;
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    return false;
+}
+
+int wait_exit_code(pid_t child) {
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+}
+
+struct TinyCase {
+    fs::path dir, case_file;
+    CaseConfig config;
+    explicit TinyCase(const std::string& name, const std::string& text = tiny_ucs)
+        : dir(scratch(name)), case_file(dir / "case.toml") {
+        write(case_file, text);
+        config = load_case_file(case_file.string());
+    }
+};
+
+} // namespace
+
+TEST(CheckpointResume, RunKilledBySigtermResumesToTheUninterruptedResult) {
+    TinyCase c("kill");
+    const Outcome reference = run_hfdem(run_args(c.case_file, c.dir / "reference"));
+    ASSERT_EQ(reference.exit_code, 0) << reference.output;
+
+    // Kill it once its first periodic checkpoint (step 2000 of ~46000) is on disk.
+    const fs::path out = c.dir / "killed";
+    const pid_t child = spawn_hfdem({"run", c.case_file.string(), "--quiet", "--out", out.string()},
+                                    c.dir / "killed.log");
+    ASSERT_TRUE(wait_for_file(out / checkpoint_file_name, child)) << read(c.dir / "killed.log");
+    ::kill(child, SIGTERM);
+    ASSERT_EQ(wait_exit_code(child), 128 + SIGTERM) << read(c.dir / "killed.log");
+
+    // A partial report, marked as such, with the checkpoint of the step it stopped at.
+    const auto partial = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_TRUE(partial["interrupted"].get<bool>());
+    EXPECT_EQ(partial["stop_reason"].get<std::string>().rfind("interrupted by SIGTERM", 0), 0u);
+    const auto total_steps =
+        nlohmann::json::parse(read(c.dir / "reference" / "summary.json"))["steps"].get<int>();
+    EXPECT_LT(partial["steps"].get<int>(), total_steps);
+    for (const char* name : result_files)
+        EXPECT_TRUE(fs::exists(out / name)) << name;
+    EXPECT_NE(read(c.dir / "killed.log").find("--resume"), std::string::npos);
+    const Checkpoint at_stop =
+        read_checkpoint(out / checkpoint_file_name, case_fingerprint(c.config));
+    EXPECT_EQ(at_stop.simulation.step, partial["steps"].get<int>());
+
+    // A non-empty directory needs --resume (or --overwrite).
+    EXPECT_NE(run_hfdem(run_args(c.case_file, out)).output.find("not empty"), std::string::npos);
+    const Outcome resumed = run_hfdem(run_args(c.case_file, out) + " --resume");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+    EXPECT_FALSE(nlohmann::json::parse(read(out / "summary.json"))["interrupted"].get<bool>());
+    expect_same_results(out, c.dir / "reference", c.config);
+}
+
+TEST(CheckpointResume, StopInsideAnOutputIntervalResumesBitIdentically) {
+    // In process, stopping after the first burst of steps: step 16, inside the first
+    // output interval of 100 steps (the command-line test stops where it may).
+    TinyCase c("bursts");
+    RunOptions options;
+    options.quiet = true;
+    const ScenarioResult reference = run_ucs(c.config, options);
+    const fs::path reference_dir = c.dir / "reference";
+    fs::create_directories(reference_dir);
+    write_scenario_result(reference_dir, reference);
+
+    const fs::path out = c.dir / "stopped";
+    fs::create_directories(out);
+    options.checkpoint_file = out / checkpoint_file_name;
+    options.stop_signal = [] { return SIGINT; }; // asked at the first look
+    const ScenarioResult partial = run_ucs(c.config, options);
+    EXPECT_EQ(partial.stop_signal, SIGINT);
+    EXPECT_TRUE(partial.summary["interrupted"].get<bool>());
+    const auto stopped_at = partial.summary["steps"].get<std::int64_t>();
+    EXPECT_GT(stopped_at, 0);
+    EXPECT_NE(stopped_at % c.config.output.interval_steps, 0) << stopped_at;
+
+    options.resume = true;
+    options.stop_signal = nullptr;
+    const ScenarioResult resumed = run_ucs(c.config, options);
+    EXPECT_EQ(resumed.stop_signal, 0);
+    write_scenario_result(out, resumed);
+    for (const char* name : result_files)
+        EXPECT_TRUE(read(out / name) == read(reference_dir / name))
+            << name << " differs after a stop at step " << stopped_at;
+    EXPECT_EQ(untimed_summary(out).dump(2), untimed_summary(reference_dir).dump(2));
+}
+
+TEST(CheckpointResume, SecondSignalExitsAtOnce) {
+    TinyCase c("second-signal");
+    const fs::path out = c.dir / "out";
+    const pid_t child =
+        spawn_hfdem({"run", c.case_file.string(), "--quiet", "--out", out.string()}, c.dir / "log");
+    ASSERT_TRUE(wait_for_file(out / checkpoint_file_name, child)) << read(c.dir / "log");
+    // Two different signals (two of one kind merge while pending), both pending while
+    // the child is stopped, so that it cannot finish its graceful stop in between.
+    ::kill(child, SIGSTOP);
+    ::kill(child, SIGINT);
+    ::kill(child, SIGTERM);
+    ::kill(child, SIGCONT);
+    const int code = wait_exit_code(child);
+    EXPECT_TRUE(code == 128 + SIGINT || code == 128 + SIGTERM) << code;
+    const std::string log = read(c.dir / "log");
+    EXPECT_NE(log.find("second signal"), std::string::npos) << log;
+    EXPECT_EQ(log.find("partial report"), std::string::npos) << log;
+}
+
+namespace {
+// The tiny case stopped at 0.05 % strain: a few thousand steps.
+std::string short_case() {
+    std::string text = tiny_ucs;
+    const std::string rate = "strain_rate_per_s = 3.0\n";
+    text.replace(text.find(rate), rate.size(), rate + "max_strain = 0.0005\n");
+    return text;
+}
+
+// A finished short run whose checkpoint the refusal tests damage.
+struct ShortRun : TinyCase {
+    fs::path out;
+    std::string checkpoint;
+    explicit ShortRun(const std::string& name) : TinyCase(name, short_case()), out(dir / "out") {
+        const Outcome o = run_hfdem(run_args(case_file, out));
+        EXPECT_EQ(o.exit_code, 0) << o.output;
+        checkpoint = read(out / checkpoint_file_name);
+    }
+    Outcome resume() { return run_hfdem(run_args(case_file, out) + " --resume"); }
+};
+
+void expect_refused(const Outcome& o, const fs::path& checkpoint, const std::string& reason) {
+    EXPECT_EQ(o.exit_code, 4) << o.output;
+    EXPECT_NE(o.output.find(checkpoint.string()), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find(reason), std::string::npos) << o.output;
+}
+} // namespace
+
+TEST(CheckpointResume, ResumingAFinishedRunReproducesItsResults) {
+    ShortRun run("finished");
+    const std::string timeseries = read(run.out / "timeseries.csv");
+    const auto summary = untimed_summary(run.out);
+    const Outcome again = run.resume();
+    ASSERT_EQ(again.exit_code, 0) << again.output;
+    EXPECT_TRUE(read(run.out / "timeseries.csv") == timeseries);
+    EXPECT_EQ(untimed_summary(run.out).dump(2), summary.dump(2));
+}
+
+TEST(CheckpointRefusal, FlippedByteIsRefused) {
+    ShortRun run("flipped");
+    std::string damaged = run.checkpoint;
+    damaged[damaged.size() / 2] = static_cast<char>(damaged[damaged.size() / 2] ^ 0x01);
+    write(run.out / checkpoint_file_name, damaged);
+    expect_refused(run.resume(), run.out / checkpoint_file_name, "checksum mismatch");
+}
+
+TEST(CheckpointRefusal, TruncatedCheckpointIsRefused) {
+    ShortRun run("truncated");
+    write(run.out / checkpoint_file_name, run.checkpoint.substr(0, run.checkpoint.size() / 3));
+    expect_refused(run.resume(), run.out / checkpoint_file_name, "truncated");
+}
+
+TEST(CheckpointRefusal, OtherFormatVersionIsRefused) {
+    ShortRun run("version");
+    std::string other = run.checkpoint;
+    other[8] = static_cast<char>(other[8] + 1);
+    write(run.out / checkpoint_file_name, other);
+    expect_refused(run.resume(), run.out / checkpoint_file_name, "format version");
+}
+
+TEST(CheckpointRefusal, CheckpointOfAnotherCaseIsRefused) {
+    ShortRun run("other-case");
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{"seed = 1", "seed = 2"},
+                                   {"[time]", "[rock]\nyoung_modulus_gpa = 70\n[time]"}}) {
+        std::string text = short_case();
+        text.replace(text.find(from), from.size(), to);
+        const fs::path other = run.dir / "other.toml";
+        write(other, text);
+        expect_refused(run_hfdem(run_args(other, run.out) + " --resume"),
+                       run.out / checkpoint_file_name, "written for another case");
+    }
+    // The checkpoint intervals are not part of the case: changing them is allowed.
+    std::string intervals = short_case();
+    intervals.replace(intervals.find("interval_steps = 2000"), 21, "interval_steps = 300");
+    write(run.dir / "intervals.toml", intervals);
+    EXPECT_EQ(run_hfdem(run_args(run.dir / "intervals.toml", run.out) + " --resume").exit_code, 0);
+}
+
+TEST(CheckpointRefusal, ResumeWithoutACheckpointIsAnError) {
+    TinyCase c("no-checkpoint");
+    const fs::path empty = c.dir / "empty";
+    fs::create_directories(empty);
+    const Outcome o = run_hfdem(run_args(c.case_file, empty) + " --resume");
+    EXPECT_EQ(o.exit_code, 4) << o.output;
+    EXPECT_NE(o.output.find("holds no checkpoint.bin"), std::string::npos) << o.output;
+    const Outcome missing = run_hfdem(run_args(c.case_file, c.dir / "missing") + " --resume");
+    EXPECT_EQ(missing.exit_code, 4) << missing.output;
+    EXPECT_NE(missing.output.find("does not exist"), std::string::npos) << missing.output;
+    EXPECT_FALSE(fs::exists(c.dir / "missing"));
+    EXPECT_NE(run_hfdem(run_args(c.case_file, empty) + " --resume --overwrite").exit_code, 0);
+}
+
+TEST(Determinism, OneAndTwoThreadsAndTwoRunsGiveIdenticalFiles) {
+    TinyCase c("threads");
+    ASSERT_EQ(run_hfdem(run_args(c.case_file, c.dir / "one") + " --threads 1").exit_code, 0);
+    ASSERT_EQ(run_hfdem(run_args(c.case_file, c.dir / "two") + " --threads 2").exit_code, 0);
+    ASSERT_EQ(run_hfdem(run_args(c.case_file, c.dir / "again") + " --threads 1").exit_code, 0);
+    expect_same_results(c.dir / "one", c.dir / "two", c.config, true);
+    expect_same_results(c.dir / "one", c.dir / "again", c.config);
+}
