@@ -1,0 +1,127 @@
+#include "fluid/domain_inventory.hpp"
+
+#include "core/error.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace hfdem {
+
+namespace {
+
+void check_volume(double v, std::size_t d) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+        throw SimulationError("fluid domain " + std::to_string(d) +
+                              " has a non-positive apparent volume " + std::to_string(v));
+    }
+}
+
+} // namespace
+
+void DomainInventory::initialise(std::span<const double> apparent_volume0,
+                                 const InventoryParameters& params, double fluid_bulk_modulus) {
+    if (!(params.porosity > 0.0 && params.porosity <= 1.0) ||
+        !(params.initial_saturation >= 0.0 && params.initial_saturation <= 1.0) ||
+        !(params.floor_fraction > 0.0 && params.floor_fraction <= 1.0) ||
+        !(fluid_bulk_modulus > 0.0)) {
+        throw std::invalid_argument("DomainInventory: parameter out of range");
+    }
+    const std::size_t n = apparent_volume0.size();
+    fluid_volume.assign(n, 0.0);
+    solid_volume.assign(n, 0.0);
+    apparent_volume.assign(apparent_volume0.begin(), apparent_volume0.end());
+    floor_volume.assign(n, 0.0);
+    pressure.assign(n, 0.0);
+    kind.assign(n, DomainKind::rock);
+    hit_floor.assign(n, 0);
+    saturated_dry.assign(n, 0);
+    bulk_modulus = fluid_bulk_modulus;
+    counters = {};
+    for (std::size_t d = 0; d < n; ++d) {
+        check_volume(apparent_volume[d], d);
+        solid_volume[d] = (1.0 - params.porosity) * apparent_volume[d];
+        const double pore0 = apparent_volume[d] - solid_volume[d]; // phi V_r0
+        fluid_volume[d] = params.initial_saturation * pore0;       // S_0 phi V_r0
+        floor_volume[d] = params.floor_fraction * pore0;           // eps phi V_r0
+    }
+    refresh_pressures();
+}
+
+void DomainInventory::make_open_cavity(int d, double solid, const InventoryParameters& params) {
+    const auto i = static_cast<std::size_t>(d);
+    if (d < 0 || i >= size() || !(solid >= 0.0) || !(solid < apparent_volume[i])) {
+        throw std::invalid_argument("make_open_cavity: bad domain or solid volume");
+    }
+    kind[i] = DomainKind::cavity;
+    solid_volume[i] = solid;
+    fluid_volume[i] = apparent_volume[i] - solid; // full at 0 Pa
+    floor_volume[i] = params.floor_fraction * fluid_volume[i];
+    pressure[i] = 0.0;
+}
+
+void DomainInventory::update_apparent_volumes(std::span<const double> apparent) {
+    if (apparent.size() != size()) {
+        throw std::invalid_argument("update_apparent_volumes: wrong number of domains");
+    }
+    for (std::size_t d = 0; d < size(); ++d) {
+        check_volume(apparent[d], d);
+        const double pore_old = pore_volume(d);
+        const bool was_saturated = fluid_volume[d] >= pore_old;
+        apparent_volume[d] = apparent[d];
+        double pore = pore_volume(d);
+        if (pore < floor_volume[d]) { // the floor [choice]: V_s := V_r - eps phi V_r0
+            solid_volume[d] = apparent_volume[d] - floor_volume[d];
+            const double floored = pore_volume(d);
+            counters.floor_capacity += floored - pore;
+            pore = floored;
+            ++counters.floor_hits;
+            if (hit_floor[d] == 0) {
+                hit_floor[d] = 1;
+                ++counters.floor_domains;
+            }
+        }
+        counters.capacity_change += pore - pore_old;
+        if (!was_saturated && fluid_volume[d] >= pore) {
+            ++counters.saturated_without_inflow;
+            saturated_dry[d] = 1;
+        }
+        pressure[d] = inventory_pressure(fluid_volume[d], pore, apparent_volume[d], bulk_modulus);
+    }
+}
+
+void DomainInventory::fill_to_pressure(int d, double p) {
+    const auto i = static_cast<std::size_t>(d);
+    if (d < 0 || i >= size() || !(p >= 0.0)) {
+        throw std::invalid_argument("fill_to_pressure: bad domain or pressure");
+    }
+    fluid_volume[i] = pore_volume(i) + apparent_volume[i] * p / bulk_modulus;
+    pressure[i] =
+        inventory_pressure(fluid_volume[i], pore_volume(i), apparent_volume[i], bulk_modulus);
+}
+
+void DomainInventory::refresh_pressures() {
+    for (std::size_t d = 0; d < size(); ++d) {
+        pressure[d] =
+            inventory_pressure(fluid_volume[d], pore_volume(d), apparent_volume[d], bulk_modulus);
+    }
+}
+
+double DomainInventory::saturation(std::size_t d) const {
+    const double pore = pore_volume(d);
+    return fluid_volume[d] >= pore ? 1.0 : fluid_volume[d] / pore;
+}
+
+double DomainInventory::stored_volume() const {
+    // Neumaier summation: the balance compares this with small flow totals.
+    double sum = 0.0;
+    double compensation = 0.0;
+    for (double v : fluid_volume) {
+        const double t = sum + v;
+        compensation += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
+        sum = t;
+    }
+    return sum + compensation;
+}
+
+} // namespace hfdem

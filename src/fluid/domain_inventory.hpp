@@ -1,0 +1,87 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace hfdem {
+
+// Modelling choices of the inventory (spec section 8, [choice] reading of E17-E18).
+struct InventoryParameters {
+    double porosity = 0.002;         // phi: the assumed porosity (Table 1 lists 0.2 %)
+    double initial_saturation = 0.1; // S_0: V_f = S_0 phi V_r0 in every rock domain
+    double floor_fraction = 0.1;     // eps: the pore capacity never falls below eps phi V_r0
+};
+
+enum class DomainKind : std::uint8_t {
+    rock,   // a pore domain between particles: V_s = (1 - phi) V_r0
+    cavity, // an open cavity (the borehole): V_s given by the caller, starts full at 0 Pa
+};
+
+// Events of the floor rule and of the capacity change, cumulative since initialise().
+struct InventoryCounters {
+    std::int64_t floor_hits = 0;               // updates in which a domain's V_s was reset
+    std::int64_t floor_domains = 0;            // distinct domains that ever hit the floor
+    std::int64_t saturated_without_inflow = 0; // unsaturated -> saturated by V_p shrinking
+    double capacity_change = 0.0; // sum of V_p changes by V_r updates (skeleton term of E17)
+    double floor_capacity = 0.0;  // the part of capacity_change added back by the floor
+};
+
+// The fluid inventory of every domain, one array per field (plain data like Particles).
+// Fluid is counted only in fluid_volume: every flow moves volume from one entry to
+// another (or to/from a boundary or the injection), so the global balance is exact.
+//
+//   V_p = V_r - V_s                      pore capacity
+//   saturated  (V_f >= V_p):  P = K_f (V_f - V_p) / V_r,  S = 1     (E17)
+//   unsaturated (V_f < V_p):  P = 0,                     S = V_f / V_p (E18)
+//
+// Whoever edits fluid_volume or solid_volume directly (a merge adds V_f, V_s and
+// floor_volume; a split shares them out by area) calls refresh_pressures() afterwards.
+struct DomainInventory {
+    std::vector<double> fluid_volume;    // V_f, m^3
+    std::vector<double> solid_volume;    // V_s, m^3 (non-pore part)
+    std::vector<double> apparent_volume; // V_r = polygon area x t, m^3 (latest update)
+    std::vector<double> floor_volume;    // eps (V_r0 - V_s0) = eps phi V_r0 for rock, m^3
+    std::vector<double> pressure;        // P, Pa (derived; refresh_pressures)
+    std::vector<DomainKind> kind;
+    std::vector<std::uint8_t> hit_floor;     // 1 once the domain has hit the floor
+    std::vector<std::uint8_t> saturated_dry; // 1 once it saturated without inflow
+    double bulk_modulus = 2.0e9;             // K_f, Pa
+    InventoryCounters counters;
+
+    std::size_t size() const { return fluid_volume.size(); }
+
+    // All domains rock at the fluid switch-on: V_r0 = apparent_volume, V_s = (1 - phi)
+    // V_r0, V_f = S_0 (V_r0 - V_s). Throws std::invalid_argument on bad parameters or a
+    // non-positive volume.
+    void initialise(std::span<const double> apparent_volume0, const InventoryParameters& params,
+                    double fluid_bulk_modulus);
+
+    // Makes domain d an open cavity with non-pore part `solid` (the ring particles'
+    // area inside the polygon, x t): V_p is the true cavity, filled (V_f = V_p, 0 Pa).
+    // Its floor is eps times that cavity.
+    void make_open_cavity(int d, double solid, const InventoryParameters& params);
+
+    // Sets the apparent volumes of this step (from the current particle positions),
+    // applies the floor and refreshes the pressures. Allocation-free.
+    void update_apparent_volumes(std::span<const double> apparent);
+
+    // Sets V_f so that domain d is saturated at pressure p >= 0 (tests, a saturated start).
+    void fill_to_pressure(int d, double p);
+
+    // Recomputes every pressure from the inventory (after V_f or V_s changed).
+    void refresh_pressures();
+
+    double pore_volume(std::size_t d) const { return apparent_volume[d] - solid_volume[d]; }
+    bool saturated(std::size_t d) const { return fluid_volume[d] >= pore_volume(d); }
+    double saturation(std::size_t d) const;
+    double stored_volume() const; // sum of V_f (compensated)
+};
+
+// P from one domain's inventory (E17 with the saturation switch of E18).
+inline double inventory_pressure(double fluid, double pore, double apparent, double bulk_modulus) {
+    return fluid >= pore ? bulk_modulus * (fluid - pore) / apparent : 0.0;
+}
+
+} // namespace hfdem

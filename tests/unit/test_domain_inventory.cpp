@@ -1,0 +1,170 @@
+// The fluid inventory of the domains (spec section 8, the [choice] reading of E17-E18):
+// capacity, saturation, pressure, the floor and its counters. Expectations by hand.
+
+#include "core/error.hpp"
+#include "fluid/domain_inventory.hpp"
+
+#include <gtest/gtest.h>
+#include <stdexcept>
+#include <vector>
+
+using namespace hfdem;
+
+namespace {
+
+constexpr double kf = 2e9;    // K_f, Pa
+constexpr double phi = 0.002; // assumed porosity
+constexpr double s0 = 0.1;    // initial saturation
+constexpr double vr0 = 1e-6;  // apparent volume at switch-on, m^3
+
+InventoryParameters params(double eps = 0.1) {
+    InventoryParameters p;
+    p.porosity = phi;
+    p.initial_saturation = s0;
+    p.floor_fraction = eps;
+    return p;
+}
+
+DomainInventory one_domain(double eps = 0.1) {
+    DomainInventory inv;
+    const std::vector<double> vr = {vr0};
+    inv.initialise(vr, params(eps), kf);
+    return inv;
+}
+
+} // namespace
+
+TEST(DomainInventory, InitialStateFollowsPorosityAndSaturation) {
+    const DomainInventory inv = one_domain();
+    // V_s = (1 - phi) V_r0, V_p = phi V_r0 = 2e-9, V_f = S_0 phi V_r0 = 2e-10, P = 0.
+    EXPECT_NEAR(inv.solid_volume[0], (1.0 - phi) * vr0, 1e-21);
+    EXPECT_NEAR(inv.pore_volume(0), phi * vr0, 1e-21);
+    EXPECT_NEAR(inv.fluid_volume[0], s0 * phi * vr0, 1e-22);
+    EXPECT_NEAR(inv.saturation(0), s0, 1e-12);
+    EXPECT_FALSE(inv.saturated(0));
+    EXPECT_EQ(inv.pressure[0], 0.0);
+    EXPECT_NEAR(inv.floor_volume[0], 0.1 * phi * vr0, 1e-22);
+    EXPECT_EQ(inv.kind[0], DomainKind::rock);
+}
+
+TEST(DomainInventory, ZeroPressureUntilFullThenCompression) {
+    DomainInventory inv = one_domain();
+    const double vp = inv.pore_volume(0);
+    inv.fluid_volume[0] = 0.999 * vp; // partially saturated: P = 0, S = V_f / V_p
+    inv.refresh_pressures();
+    EXPECT_EQ(inv.pressure[0], 0.0);
+    EXPECT_NEAR(inv.saturation(0), 0.999, 1e-12);
+    inv.fluid_volume[0] = vp; // exactly full: saturated at 0 Pa
+    inv.refresh_pressures();
+    EXPECT_TRUE(inv.saturated(0));
+    EXPECT_EQ(inv.pressure[0], 0.0);
+    // 1e-12 m^3 more: P = K_f dV / V_r = 2e9 * 1e-12 / 1e-6 = 2 kPa (E17).
+    inv.fluid_volume[0] = vp + 1e-12;
+    inv.refresh_pressures();
+    EXPECT_NEAR(inv.pressure[0], 2e3, 1e-6);
+    EXPECT_EQ(inv.saturation(0), 1.0);
+}
+
+TEST(DomainInventory, FillToPressureInvertsE17) {
+    DomainInventory inv = one_domain();
+    inv.fill_to_pressure(0, 5e6);
+    // V_f = V_p + V_r P / K_f = 2e-9 + 1e-6 * 5e6 / 2e9 = 2e-9 + 2.5e-9.
+    EXPECT_NEAR(inv.fluid_volume[0], 4.5e-9, 1e-21);
+    EXPECT_NEAR(inv.pressure[0], 5e6, 1e-6);
+    EXPECT_THROW(inv.fill_to_pressure(0, -1.0), std::invalid_argument);
+    EXPECT_THROW(inv.fill_to_pressure(1, 1.0), std::invalid_argument);
+}
+
+TEST(DomainInventory, ApparentVolumeChangesCapacityOneForOne) {
+    DomainInventory inv = one_domain();
+    inv.fill_to_pressure(0, 1e6); // V_f - V_p = 1e-6 * 1e6 / 2e9 = 5e-10
+    const double vf = inv.fluid_volume[0];
+    const double vs = inv.solid_volume[0];
+    // Compress the polygon by 1e-10 m^3 (0.005 % of V_r0, well above the floor):
+    // V_p drops by the same 1e-10, V_f is unchanged, P = K_f (5e-10 + 1e-10) / (V_r0 - 1e-10).
+    const std::vector<double> vr = {vr0 - 1e-10};
+    inv.update_apparent_volumes(vr);
+    EXPECT_EQ(inv.fluid_volume[0], vf);
+    EXPECT_EQ(inv.solid_volume[0], vs);
+    EXPECT_NEAR(inv.pressure[0], kf * 6e-10 / (vr0 - 1e-10), 1e-3);
+    EXPECT_NEAR(inv.counters.capacity_change, -1e-10, 1e-21);
+    EXPECT_EQ(inv.counters.floor_hits, 0);
+    // Open it by 3e-10: V_p = phi V_r0 + 2e-10, so the excess of 5e-10 becomes 3e-10.
+    const std::vector<double> vr_open = {vr0 + 2e-10};
+    inv.update_apparent_volumes(vr_open);
+    EXPECT_NEAR(inv.pressure[0], kf * 3e-10 / (vr0 + 2e-10), 1e-3);
+    EXPECT_NEAR(inv.counters.capacity_change, 2e-10, 1e-21);
+}
+
+TEST(DomainInventory, FloorResetsSolidVolumeAndCounts) {
+    // eps = 0.05: the floor is V_p = 0.05 phi V_r0 = 1e-10, below V_f0 = S_0 phi V_r0 = 2e-10.
+    DomainInventory inv = one_domain(0.05);
+    const double vs0 = inv.solid_volume[0];
+    // Compress by 0.99 phi V_r0: V_r - V_s = 0.01 phi V_r0 < 0.05 phi V_r0 -> floor.
+    const double vr = vr0 - 0.99 * phi * vr0;
+    inv.update_apparent_volumes(std::vector<double>{vr});
+    EXPECT_NEAR(inv.pore_volume(0), 0.05 * phi * vr0, 1e-21);
+    EXPECT_NEAR(inv.solid_volume[0], vr - 0.05 * phi * vr0, 1e-21);
+    EXPECT_LT(inv.solid_volume[0], vs0);
+    EXPECT_EQ(inv.counters.floor_hits, 1);
+    EXPECT_EQ(inv.counters.floor_domains, 1);
+    EXPECT_EQ(inv.hit_floor[0], 1);
+    // The fluid did not move, but the capacity fell below it: saturated without inflow,
+    // P = K_f (V_f - V_p) / V_r = 2e9 * 1e-10 / vr.
+    EXPECT_EQ(inv.counters.saturated_without_inflow, 1);
+    EXPECT_EQ(inv.saturated_dry[0], 1);
+    EXPECT_NEAR(inv.pressure[0], kf * 1e-10 / vr, 1e-2);
+    // The floor added capacity: from 0.01 to 0.05 phi V_r0.
+    EXPECT_NEAR(inv.counters.floor_capacity, 0.04 * phi * vr0, 1e-21);
+    // A further compression hits it again: a second event, still one domain.
+    inv.update_apparent_volumes(std::vector<double>{vr - 1e-11});
+    EXPECT_EQ(inv.counters.floor_hits, 2);
+    EXPECT_EQ(inv.counters.floor_domains, 1);
+    EXPECT_NEAR(inv.pore_volume(0), 0.05 * phi * vr0, 1e-21);
+    EXPECT_EQ(inv.counters.saturated_without_inflow, 1); // it was saturated already
+}
+
+TEST(DomainInventory, SaturatesWithoutInflowAboveTheFloor) {
+    DomainInventory inv = one_domain();
+    inv.fluid_volume[0] = 0.9 * inv.pore_volume(0); // S = 0.9
+    inv.refresh_pressures();
+    // Compress by 0.2 phi V_r0: V_p = 0.8 phi V_r0 < V_f = 0.9 phi V_r0; no floor (0.1).
+    inv.update_apparent_volumes(std::vector<double>{vr0 - 0.2 * phi * vr0});
+    EXPECT_EQ(inv.counters.floor_hits, 0);
+    EXPECT_EQ(inv.counters.saturated_without_inflow, 1);
+    EXPECT_TRUE(inv.saturated(0));
+    EXPECT_NEAR(inv.pressure[0], kf * 0.1 * phi * vr0 / (vr0 - 0.2 * phi * vr0), 1e-3);
+}
+
+TEST(DomainInventory, OpenCavityStartsFullAtZeroPressure) {
+    DomainInventory inv;
+    inv.initialise(std::vector<double>{vr0, 3e-4}, params(), kf);
+    const double ring_part = 1e-4; // ring particles inside the borehole polygon
+    inv.make_open_cavity(1, ring_part, params());
+    EXPECT_EQ(inv.kind[1], DomainKind::cavity);
+    EXPECT_DOUBLE_EQ(inv.pore_volume(1), 2e-4);
+    EXPECT_DOUBLE_EQ(inv.fluid_volume[1], 2e-4);
+    EXPECT_TRUE(inv.saturated(1));
+    EXPECT_EQ(inv.pressure[1], 0.0);
+    EXPECT_DOUBLE_EQ(inv.floor_volume[1], 0.1 * 2e-4);
+    EXPECT_THROW(inv.make_open_cavity(1, 3e-4, params()), std::invalid_argument);
+}
+
+TEST(DomainInventory, StoredVolumeSumsFluid) {
+    DomainInventory inv;
+    inv.initialise(std::vector<double>{1e-6, 2e-6, 3e-6}, params(), kf);
+    // S_0 phi (1 + 2 + 3) e-6 = 0.1 * 0.002 * 6e-6 = 1.2e-9.
+    EXPECT_NEAR(inv.stored_volume(), 1.2e-9, 1e-21);
+}
+
+TEST(DomainInventory, RejectsBadVolumesAndParameters) {
+    DomainInventory inv;
+    EXPECT_THROW(inv.initialise(std::vector<double>{1e-6, 0.0}, params(), kf), SimulationError);
+    InventoryParameters bad = params();
+    bad.porosity = 0.0;
+    EXPECT_THROW(inv.initialise(std::vector<double>{1e-6}, bad, kf), std::invalid_argument);
+    inv.initialise(std::vector<double>{1e-6}, params(), kf);
+    EXPECT_THROW(inv.update_apparent_volumes(std::vector<double>{-1e-7}), SimulationError);
+    EXPECT_THROW(inv.update_apparent_volumes(std::vector<double>{1e-6, 1e-6}),
+                 std::invalid_argument);
+}
