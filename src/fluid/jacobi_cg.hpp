@@ -1,0 +1,38 @@
+#pragma once
+
+#include <span>
+#include <vector>
+
+namespace hfdem {
+
+// A square sparse matrix in compressed-column form, both triangles stored (as Eigen's
+// SparseMatrix<double> holds it): column j has the rows row[start[j]..start[j+1]), its
+// diagonal entry at value[diagonal[j]].
+struct CscView {
+    int size = 0;
+    const int* start = nullptr;
+    const int* row = nullptr;
+    const double* value = nullptr;
+    const int* diagonal = nullptr; // value index of (j, j) for every column j
+};
+
+// Scratch vectors of the solver; sized once, reused every solve (no allocation).
+struct JacobiCgWorkspace {
+    std::vector<double> residual, preconditioned, direction, product, inverse_diagonal;
+    void resize(int n);
+};
+
+struct JacobiCgResult {
+    int iterations = 0;
+    bool converged = false;
+    double relative_correction = 0.0; // max |r_i / A_ii| / max |x_i| at the end
+};
+
+// Conjugate gradients with the Jacobi (diagonal) preconditioner for a symmetric
+// positive definite A, starting from the guess in x. Stops when every row's Jacobi
+// correction is small, max_i |(b - A x)_i / A_ii| <= tolerance max_i |x_i|, or after
+// max_iterations. Allocation-free.
+JacobiCgResult solve_jacobi_cg(const CscView& a, std::span<const double> b, std::span<double> x,
+                               JacobiCgWorkspace& work, double tolerance, int max_iterations);
+
+} // namespace hfdem
