@@ -29,6 +29,7 @@ constexpr int exit_checkpoint_refused = 4;
 int command_run(const std::string& case_file, const std::string& out_dir, int threads, bool quiet,
                 bool overwrite, bool resume) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
+    hfdem::validate_case_with_specimen(config); // before anything is written
     hfdem::prepare_output_directory(out_dir, resume      ? hfdem::OutputMode::resume
                                              : overwrite ? hfdem::OutputMode::overwrite
                                                          : hfdem::OutputMode::fresh);
@@ -57,6 +58,7 @@ int command_run(const std::string& case_file, const std::string& out_dir, int th
 
 int command_check(const std::string& case_file) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
+    hfdem::validate_case_with_specimen(config);
     std::cout << case_file << ": valid " << hfdem::scenario_name(config.scenario) << " case\n";
     return 0;
 }

@@ -176,7 +176,7 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
                 options.checkpoint_file.string(), owned->step_count(), owned->time());
     } else {
         // Platens only: bottom fixed, top moving; no side walls (no confinement).
-        Specimen specimen = build_specimen(config, {false, false, true, true});
+        Specimen specimen = build_specimen(config, platen_test_walls);
         owned = std::move(specimen.simulation);
         Wall& top = owned->walls()[WallSide::top];
         Wall& bottom = owned->walls()[WallSide::bottom];

@@ -4,6 +4,7 @@
 #include "scenarios/platen_recorder.hpp"
 #include "scenarios/scenario_result.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,6 +20,9 @@ struct PlatenTestRun {
     std::string stop_reason;
     ScenarioResult result; // summary holds the common keys; the caller adds its own
 };
+
+// The walls of a platen test: the bottom and top platens only (left, right, bottom, top).
+inline constexpr std::array<bool, 4> platen_test_walls = {false, false, true, true};
 
 PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& options);
 

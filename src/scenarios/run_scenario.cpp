@@ -1,6 +1,7 @@
 #include "scenarios/run_scenario.hpp"
 
 #include "scenarios/platen_test.hpp"
+#include "scenarios/specimen_setup.hpp"
 
 namespace hfdem {
 
@@ -12,6 +13,12 @@ ScenarioResult run_scenario(const CaseConfig& config, const RunOptions& options)
         return run_brazilian(config, options);
     }
     return {};
+}
+
+void validate_case_with_specimen(const CaseConfig& config) {
+    if (!config.time.time_step)
+        return;
+    (void)build_specimen(config, platen_test_walls); // throws InputError when too large
 }
 
 } // namespace hfdem

@@ -138,5 +138,10 @@ TEST(UnstableRun, TheCommandLineRefusesATimeStepAboveTheStableOne) {
     EXPECT_EQ(o.exit_code, 2) << o.output;
     EXPECT_NE(o.output.find("time.time_step_s"), std::string::npos) << o.output;
     EXPECT_NE(o.output.find("exceeds the stable time step"), std::string::npos) << o.output;
+    EXPECT_FALSE(fs::exists(dir / "out")); // refused before anything is written
+    // `hfdem check` runs the same validation.
+    const Outcome check = run_hfdem("check " + (dir / "case.toml").string());
+    EXPECT_EQ(check.exit_code, 2) << check.output;
+    EXPECT_NE(check.output.find("time.time_step_s"), std::string::npos) << check.output;
     fs::remove_all(dir);
 }
