@@ -45,6 +45,7 @@ struct NumericsConfig {
     double neighbour_skin_fraction = 0.5;   // Verlet skin as a fraction of r_min
     double servo_gain_fraction = 0.5;       // servo: fraction of the stiffness-limited gain
     double servo_max_step_fraction = 0.002; // servo: largest wall move per step, x r_min
+    std::int64_t parallel_min_items = 1024; // loops shorter than this run on one thread
 };
 
 // Everything a case file says, in SI units (converted once at load).

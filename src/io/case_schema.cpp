@@ -635,6 +635,11 @@ CaseSchema make_schema() {
         "numerics.servo_max_step_fraction", none, {gt(0.0), le(0.1)}, optional_key(),
         "Servo walls: the largest wall move per step, as a fraction of r_min.",
         [](auto& c) -> auto& { return c.numerics.servo_max_step_fraction; }));
+    k.push_back(integer(
+        "numerics.parallel_min_items", units::none, {ge(1.0), {}}, optional_key(),
+        "Loops over fewer particles or interactions than this run on one thread (a "
+        "parallel region costs more than it saves below it); results never depend on it.",
+        [](auto& c) -> auto& { return c.numerics.parallel_min_items; }));
 
     // [checkpoint]
     k.push_back(real(

@@ -15,6 +15,7 @@ MechanicsParameters mechanics_parameters(const CaseConfig& config) {
     mechanics.neighbour_skin = config.numerics.neighbour_skin_fraction * config.packing.radius_min;
     mechanics.servo.gain_fraction = config.numerics.servo_gain_fraction;
     mechanics.servo.max_step = config.numerics.servo_max_step_fraction * config.packing.radius_min;
+    mechanics.parallel_min_items = config.numerics.parallel_min_items;
     return mechanics;
 }
 

@@ -12,10 +12,6 @@
 namespace hfdem {
 
 namespace {
-// Loops shorter than this run on one thread: below it a parallel region costs more
-// than it saves (and oversubscribed test runs spin). Results do not depend on it.
-constexpr std::int64_t min_parallel_items = 1024;
-
 double wall_sign(WallSide side) {
     return (side == WallSide::left || side == WallSide::bottom) ? 1.0 : -1.0;
 }
@@ -227,7 +223,7 @@ void Simulation::compute_bond_forces() {
     const double friction = parameters_.rock.friction;
     const auto count = static_cast<std::int64_t>(bonds_.size());
     const Particles& P = particles_;
-#pragma omp parallel if (count >= min_parallel_items)
+#pragma omp parallel if (count >= parameters_.parallel_min_items)
     {
         auto& broken = broken_by_thread_[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
@@ -262,7 +258,7 @@ void Simulation::compute_contact_forces() {
     const double friction = parameters_.rock.friction;
     const auto count = static_cast<std::int64_t>(contacts_.size());
     const Particles& P = particles_;
-#pragma omp parallel for schedule(static) if (count >= min_parallel_items)
+#pragma omp parallel for schedule(static) if (count >= parameters_.parallel_min_items)
     for (std::int64_t k = 0; k < count; ++k) {
         Contact& c = contacts_[static_cast<std::size_t>(k)];
         const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
@@ -311,7 +307,7 @@ void Simulation::compute_wall_forces() {
 void Simulation::gather_forces() {
     const auto n = static_cast<std::int64_t>(particles_.size());
     Particles& P = particles_;
-#pragma omp parallel for schedule(static) if (n >= min_parallel_items)
+#pragma omp parallel for schedule(static) if (n >= parameters_.parallel_min_items)
     for (std::int64_t p = 0; p < n; ++p) {
         Vec2 force{};
         double moment = 0.0;
@@ -350,7 +346,9 @@ void Simulation::integrate_particles() {
     const double dt = dt_;
     const double limit = 0.25 * parameters_.neighbour_skin * parameters_.neighbour_skin;
     double max_drift = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_drift) if (n >= min_parallel_items)
+#pragma omp parallel for schedule(static)                                                          \
+    reduction(max                                                                                  \
+              : max_drift) if (n >= parameters_.parallel_min_items)
     for (std::int64_t q = 0; q < n; ++q) {
         const auto p = static_cast<std::size_t>(q);
         P.velocity[p] += (dt / P.mass[p]) * P.force[p];

@@ -24,6 +24,9 @@ struct MechanicsParameters {
     DampingParameters damping;
     double neighbour_skin = 0.25e-3; // m: pairs closer than r_i + r_j + skin are candidates
     ServoParameters servo;
+    // Loops over fewer items than this run on one thread: below it a parallel region
+    // costs more than it saves (and oversubscribed runs spin). Results never depend on it.
+    std::int64_t parallel_min_items = 1024;
 };
 
 // The engine: owns the mechanical state and runs the named stages of a time step.

@@ -44,6 +44,8 @@ strain_rate_per_s = 3.0
 interval_steps = 100
 [checkpoint]
 interval_steps = 2000
+[numerics]
+parallel_min_items = 1
 )";
 
 const char* result_files[] = {"timeseries.csv", "cracks.csv", "particles.csv", "bonds.csv"};

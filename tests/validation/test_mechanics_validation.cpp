@@ -172,6 +172,7 @@ TEST(MechanicsValidation, OneAndTwoThreadsBitIdentical) {
     set(WallSide::top, y1 - 0.1e-3, WallControl::servo, 5e6);
     MechanicsParameters params = parameters(1.0, false);
     params.servo.max_step = 0.01 * 0.5e-3;
+    params.parallel_min_items = 1; // every loop really splits across the threads
 
     const auto run = [&](int threads) {
         omp_set_num_threads(threads);
