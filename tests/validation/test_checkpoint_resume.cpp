@@ -1,6 +1,7 @@
 // Long runs through the command line: a run killed with SIGTERM and resumed ends with
 // the files of an uninterrupted run, byte for byte; damaged or foreign checkpoints are
 // refused; 1 and 2 threads, and two runs, give the same files.
+#include "../support/run_hfdem.hpp"
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output_directory.hpp"
@@ -50,21 +51,8 @@ parallel_min_items = 1
 
 const char* result_files[] = {"timeseries.csv", "cracks.csv", "particles.csv", "bonds.csv"};
 
-struct Outcome {
-    int exit_code;
-    std::string output;
-};
-
-Outcome run_hfdem(const std::string& arguments) {
-    const std::string command = std::string(HFDEM_BINARY) + " " + arguments + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    std::string output;
-    char buffer[4096];
-    while (std::fgets(buffer, sizeof buffer, pipe))
-        output += buffer;
-    const int status = pclose(pipe);
-    return {WEXITSTATUS(status), output};
-}
+using hfdem::test::Outcome;
+using hfdem::test::run_hfdem;
 
 fs::path scratch(const std::string& name) {
     fs::path dir = fs::temp_directory_path() / ("hfdem-checkpoint-" + name);

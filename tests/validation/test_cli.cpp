@@ -1,4 +1,6 @@
 // The command line as a user meets it: exit codes, messages, files written.
+#include "../support/run_hfdem.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,21 +13,8 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Outcome {
-    int exit_code;
-    std::string output;
-};
-
-Outcome run_hfdem(const std::string& arguments) {
-    const std::string command = std::string(HFDEM_BINARY) + " " + arguments + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    std::string output;
-    char buffer[4096];
-    while (std::fgets(buffer, sizeof buffer, pipe))
-        output += buffer;
-    const int status = pclose(pipe);
-    return {WEXITSTATUS(status), output};
-}
+using hfdem::test::Outcome;
+using hfdem::test::run_hfdem;
 
 fs::path scratch(const std::string& name) {
     fs::path dir = fs::temp_directory_path() / ("hfdem-cli-" + name);

@@ -3,6 +3,7 @@
 // scenario does, must stop it with a diagnosis naming the time step before any state
 // turns non-finite; the same specimen at 0.8 x the stable step stays healthy. And the
 // command line refuses a case file whose time step exceeds the stable one.
+#include "../support/run_hfdem.hpp"
 #include "io/case_config.hpp"
 #include "scenarios/specimen_setup.hpp"
 #include "simulation/numerical_guard.hpp"
@@ -62,21 +63,8 @@ bool state_is_finite(const Simulation& sim) {
     return std::isfinite(sim.kinetic_energy());
 }
 
-struct Outcome {
-    int exit_code;
-    std::string output;
-};
-
-Outcome run_hfdem(const std::string& arguments) {
-    const std::string command = std::string(HFDEM_BINARY) + " " + arguments + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    std::string output;
-    char buffer[4096];
-    while (std::fgets(buffer, sizeof buffer, pipe))
-        output += buffer;
-    const int status = pclose(pipe);
-    return {WEXITSTATUS(status), output};
-}
+using hfdem::test::Outcome;
+using hfdem::test::run_hfdem;
 
 } // namespace
 
