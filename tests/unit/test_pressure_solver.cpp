@@ -2,6 +2,7 @@
 // the inventory; the explicit bound; the implicit scheme): one- and two-domain cases
 // whose results follow by hand.
 
+#include "../support/domain_graph_builders.hpp"
 #include "fluid/pressure_solver.hpp"
 
 #include <cmath>
@@ -14,44 +15,13 @@ using namespace hfdem;
 
 namespace {
 
-constexpr double kf = 2e9; // K_f, Pa
+constexpr double kf = hfdem::test::fluid_bulk_modulus; // K_f, Pa
 constexpr double eps = std::numeric_limits<double>::epsilon();
 
-// A channel list under construction.
-struct Channels {
-    std::vector<int> a, b;
-    std::vector<double> c;
-    void add(int i, int j, double conductance) {
-        a.push_back(i);
-        b.push_back(j);
-        c.push_back(conductance);
-    }
-    DomainGraph graph(int domains) const { return {domains, a, b}; }
-};
-
-InventoryParameters full_start() {
-    InventoryParameters p;
-    p.initial_saturation = 1.0;
-    return p;
-}
-
-// Saturated domains of apparent volume vr[d] at pressure p[d].
-DomainInventory saturated(const std::vector<double>& vr, const std::vector<double>& p) {
-    DomainInventory inv;
-    inv.initialise(vr, full_start(), kf);
-    for (std::size_t d = 0; d < vr.size(); ++d) {
-        inv.fill_to_pressure(static_cast<int>(d), p[d]);
-    }
-    return inv;
-}
-
-PressureSolverOptions with(FluidScheme scheme,
-                           FluidLinearSolver solver = FluidLinearSolver::conjugate_gradient) {
-    PressureSolverOptions o;
-    o.scheme = scheme;
-    o.linear_solver = solver;
-    return o;
-}
+using hfdem::test::Channels;
+using hfdem::test::full_start;
+using hfdem::test::saturated;
+using hfdem::test::with;
 
 const FluidBoundaries sealed{};
 

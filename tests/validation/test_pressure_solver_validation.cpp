@@ -3,6 +3,7 @@
 // steady radial flow (logarithmic profile), explicit vs implicit, stability, the
 // saturation front, and the global balance of a sealed graph with injection.
 
+#include "../support/domain_graph_builders.hpp"
 #include "core/constants.hpp"
 #include "fluid/pressure_solver.hpp"
 
@@ -16,41 +17,12 @@ using namespace hfdem;
 
 namespace {
 
-constexpr double kf = 2e9; // K_f, Pa
+constexpr double kf = hfdem::test::fluid_bulk_modulus; // K_f, Pa
 
-struct Channels {
-    std::vector<int> a, b;
-    std::vector<double> c;
-    void add(int i, int j, double conductance) {
-        a.push_back(i);
-        b.push_back(j);
-        c.push_back(conductance);
-    }
-    DomainGraph graph(int domains) const { return {domains, a, b}; }
-};
-
-InventoryParameters full_start() {
-    InventoryParameters p;
-    p.initial_saturation = 1.0;
-    return p;
-}
-
-DomainInventory saturated(const std::vector<double>& vr, const std::vector<double>& p) {
-    DomainInventory inv;
-    inv.initialise(vr, full_start(), kf);
-    for (std::size_t d = 0; d < vr.size(); ++d) {
-        inv.fill_to_pressure(static_cast<int>(d), p[d]);
-    }
-    return inv;
-}
-
-PressureSolverOptions with(FluidScheme scheme,
-                           FluidLinearSolver solver = FluidLinearSolver::conjugate_gradient) {
-    PressureSolverOptions o;
-    o.scheme = scheme;
-    o.linear_solver = solver;
-    return o;
-}
+using hfdem::test::Channels;
+using hfdem::test::full_start;
+using hfdem::test::saturated;
+using hfdem::test::with;
 
 FluidBoundaries all_sides(FluidBoundaryKind kind, double pressure) {
     FluidBoundaries b{};
