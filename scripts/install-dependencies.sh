@@ -7,7 +7,7 @@ packages=(
     build-essential cmake git
     libtomlplusplus-dev libcli11-dev libfmt-dev libeigen3-dev nlohmann-json3-dev
     libgtest-dev libgmock-dev libbenchmark-dev
-    clang clang-format libclang-rt-14-dev
+    clang clang-format libclang-rt-14-dev libomp-14-dev
     python3 python3-matplotlib python3-numpy
 )
 missing=()
