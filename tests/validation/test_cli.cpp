@@ -1,5 +1,6 @@
 // The command line as a user meets it: exit codes, messages, files written.
 #include "../support/run_hfdem.hpp"
+#include "../support/tiny_cases.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -27,20 +28,7 @@ void write(const fs::path& path, const std::string& text) {
     std::ofstream(path) << text;
 }
 
-const char* tiny_ucs = R"(scenario = "ucs"
-[specimen]
-outline = "rectangle"
-width_mm = 12.0
-height_mm = 24.0
-radius_min_mm = 0.5
-radius_max_mm = 1.0
-[time]
-density_scaling = 100.0
-[loading]
-strain_rate_per_s = 3.0
-[output]
-interval_steps = 100
-)";
+using hfdem::test::tiny_ucs;
 } // namespace
 
 TEST(Cli, VersionPrintsTheVersion) {

@@ -4,7 +4,9 @@
 // turns non-finite; the same specimen at 0.8 x the stable step stays healthy. And the
 // command line refuses a case file whose time step exceeds the stable one.
 #include "../support/run_hfdem.hpp"
+#include "../support/tiny_cases.hpp"
 #include "io/case_config.hpp"
+#include "scenarios/platen_test.hpp"
 #include "scenarios/specimen_setup.hpp"
 #include "simulation/numerical_guard.hpp"
 
@@ -23,20 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string tiny_ucs = R"(scenario = "ucs"
-[specimen]
-outline = "rectangle"
-width_mm = 12.0
-height_mm = 24.0
-radius_min_mm = 0.5
-radius_max_mm = 1.0
-[time]
-density_scaling = 100.0
-[loading]
-strain_rate_per_s = 3.0
-[output]
-interval_steps = 100
-)";
+using hfdem::test::tiny_ucs;
 
 constexpr std::int64_t chunk = 10;       // steps between two health checks
 constexpr std::int64_t max_steps = 2000; // the blow-up must be caught well before this
@@ -44,7 +33,7 @@ constexpr std::int64_t max_steps = 2000; // the blow-up must be caught well befo
 // The platen test's set-up: bottom platen fixed, top platen moving down.
 Specimen loaded_specimen() {
     const CaseConfig config = parse_case_text(tiny_ucs, "tiny.toml");
-    Specimen specimen = build_specimen(config, {false, false, true, true});
+    Specimen specimen = build_specimen(config, platen_test_walls);
     Simulation& sim = *specimen.simulation;
     Wall& top = sim.walls()[WallSide::top];
     top.control = WallControl::velocity;
