@@ -169,7 +169,8 @@ void DomainTransfer::compute(const FlowNetwork& before, const FlowNetwork& after
 }
 
 double DomainTransfer::apply(std::span<const double> old_values,
-                             std::span<double> new_values) const {
+                             std::span<double> new_values,
+                             std::array<double, 4>* outside_by_side) const {
     if (old_values.size() != old_group_.size() || new_values.size() != new_group_.size())
         throw std::invalid_argument("DomainTransfer::apply: sizes differ from the networks");
     double outside = 0.0;
@@ -187,8 +188,18 @@ double DomainTransfer::apply(std::span<const double> old_values,
         }
         if (recipient_[at(g)] >= 0)
             new_values[at(recipient_[at(g)])] = pool - given;
-        else
+        else {
             outside += pool - given;
+            if (outside_by_side != nullptr) {
+                // A group without recipient opened (it met the outside), or lost all its
+                // new domains to it: opened_side is where its content goes (every such
+                // group has opened; the left side only guards the impossible case).
+                const WallSide met =
+                    opened_[at(g)] != 0 ? boundary_side(opened_side_[at(g)]) : WallSide::left;
+                const auto side = static_cast<std::size_t>(met);
+                (*outside_by_side)[side] += pool - given;
+            }
+        }
     }
     return outside;
 }

@@ -18,6 +18,7 @@
 
 #include "fluid/flow_network.hpp"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -34,8 +35,11 @@ class DomainTransfer {
 
     // Distributes an additive per-domain quantity (V_f, V_s) from the old domains
     // to the new ones; returns the part handed to the outside. Sum of new_values
-    // plus the return value equals the sum of old_values to round-off.
-    double apply(std::span<const double> old_values, std::span<double> new_values) const;
+    // plus the return value equals the sum of old_values to round-off. With
+    // `outside_by_side`, the part handed out is also added to the entry of the side
+    // each opened group first met (indexed by WallSide): where its outflow goes.
+    double apply(std::span<const double> old_values, std::span<double> new_values,
+                 std::array<double, 4>* outside_by_side = nullptr) const;
 
     std::int32_t group_count() const { return static_cast<std::int32_t>(recipient_.size()); }
     std::int32_t old_group(std::int32_t old_domain) const;

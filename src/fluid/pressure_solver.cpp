@@ -119,6 +119,19 @@ PressureSolver::~PressureSolver() = default;
 PressureSolver::PressureSolver(PressureSolver&&) noexcept = default;
 PressureSolver& PressureSolver::operator=(PressureSolver&&) noexcept = default;
 
+// A copy has the same options and topology; its factorisation and CG workspace are
+// made afresh (they hold no state that outlives a step: CG starts from the pressures).
+PressureSolver::PressureSolver(const PressureSolver& other)
+    : options_(other.options_), linear_(std::make_unique<Linear>()) {
+    if (!other.node_a_.empty() || other.domain_count_ > 0)
+        set_topology({other.domain_count_, other.node_a_, other.node_b_});
+}
+PressureSolver& PressureSolver::operator=(const PressureSolver& other) {
+    if (this != &other)
+        *this = PressureSolver(other);
+    return *this;
+}
+
 void PressureSolver::set_topology(const DomainGraph& graph) {
     if (graph.node_a.size() != graph.node_b.size() || graph.domain_count < 0) {
         throw std::invalid_argument("set_topology: node arrays of different sizes");

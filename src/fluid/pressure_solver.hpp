@@ -77,6 +77,8 @@ class PressureSolver {
     ~PressureSolver();
     PressureSolver(PressureSolver&&) noexcept;
     PressureSolver& operator=(PressureSolver&&) noexcept;
+    PressureSolver(const PressureSolver& other);
+    PressureSolver& operator=(const PressureSolver& other);
 
     // Copies the graph. Throws std::invalid_argument on a node out of range or a channel
     // that joins two boundaries.

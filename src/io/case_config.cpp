@@ -30,6 +30,8 @@ const char* scenario_name(ScenarioKind kind) {
         return "ucs";
     case ScenarioKind::brazilian:
         return "brazilian";
+    case ScenarioKind::permeability:
+        return "permeability";
     }
     return "unknown";
 }

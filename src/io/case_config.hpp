@@ -1,5 +1,9 @@
 #pragma once
 
+#include "fluid/channel_law.hpp"
+#include "fluid/domain_inventory.hpp"
+#include "fluid/fluid_graph.hpp"
+#include "fluid/pressure_solver.hpp"
 #include "model/material.hpp"
 #include "packing/packing.hpp"
 
@@ -10,8 +14,12 @@
 
 namespace hfdem {
 
-enum class ScenarioKind { ucs, brazilian };
+enum class ScenarioKind { ucs, brazilian, permeability };
 const char* scenario_name(ScenarioKind kind);
+// True for the scenarios that switch the fluid on (they read [fluid]).
+constexpr bool scenario_has_fluid(ScenarioKind kind) {
+    return kind == ScenarioKind::permeability;
+}
 
 // Scenario loading (section 12 tests): platens move at a constant strain rate.
 struct LoadingConfig {
@@ -48,6 +56,46 @@ struct NumericsConfig {
     std::int64_t parallel_min_items = 1024; // loops shorter than this run on one thread
 };
 
+// The fluid (spec section 8): channel law, fluid, inventory, outer boundary, scheme.
+struct FluidConfig {
+    ChannelLawParameters channel;
+    FluidProperties fluid;
+    InventoryParameters inventory;
+    // g_s as a fraction of r_min; at most numerics.neighbour_skin_fraction.
+    double separation_limit_fraction = 0.5;
+    PressureSolverOptions solver;
+    // Per WallSide (left, right, bottom, top): drained at 0 Pa unless the case says
+    // otherwise (the project's rule for the fracturing cases, docs/fluid-model.md).
+    FluidBoundaries boundaries = {FluidBoundary{FluidBoundaryKind::fixed_pressure, 0.0},
+                                  FluidBoundary{FluidBoundaryKind::fixed_pressure, 0.0},
+                                  FluidBoundary{FluidBoundaryKind::fixed_pressure, 0.0},
+                                  FluidBoundary{FluidBoundaryKind::fixed_pressure, 0.0}};
+};
+
+// Servo walls on all four sides bring the specimen to a confining stress before the
+// test (spec section 6). Zero on both axes: no walls, the specimen stays unloaded.
+struct ConfinementConfig {
+    double stress_x = 0.0;          // Pa, on the left and right walls
+    double stress_y = 0.0;          // Pa, on the bottom and top walls
+    double tolerance = 0.01;        // every wall within this fraction of its target...
+    std::int64_t check_steps = 500; // ... at this many consecutive checks this far apart
+    std::int64_t checks_in_a_row = 5;
+    std::int64_t max_steps = 2000000;
+};
+
+// The permeability test (spec section 12).
+struct PermeabilityConfig {
+    double steady_tolerance = 1e-4; // |Q_in - Q_out| and the change of Q per step, x Q
+    double fluid_step_growth = 1.2; // the fluid-only steps grow by this factor
+    std::int64_t max_fluid_steps = 2000;
+    // Coupled steps with the fluid forces on between the two steady solves, until the
+    // skeleton has settled under the seepage forces: the kinetic energy below
+    // settle_kinetic_fraction x its peak in the phase, checked every 1000 steps, but at
+    // most settle_max_steps. 0: the skeleton stays as consolidated.
+    std::int64_t settle_max_steps = 100000;
+    double settle_kinetic_fraction = 0.01;
+};
+
 // Everything a case file says, in SI units (converted once at load).
 struct CaseConfig {
     std::string source_file;
@@ -62,6 +110,9 @@ struct CaseConfig {
     OutputConfig output;
     NumericsConfig numerics;
     CheckpointConfig checkpoint;
+    FluidConfig fluid;
+    ConfinementConfig confinement;
+    PermeabilityConfig permeability;
 };
 
 // The largest case file the loader reads. A case file is a page of keys (a few KiB);

@@ -192,6 +192,7 @@ constexpr Unit kg_per_m3{"kg/m^3", 1.0};
 constexpr Unit per_s{"1/s", 1.0};
 constexpr Unit s{"s", 1.0};
 constexpr Unit steps{"steps", 1.0};
+constexpr Unit pa_s{"Pa s", 1.0};
 } // namespace units
 
 struct Range {
@@ -430,6 +431,64 @@ std::vector<ConsistencyRule> make_rules() {
                                                      ", expected it below elastic_fit_high = " +
                                                      format_number(l.elastic_fit_high)}};
          }});
+    rules.push_back(
+        {{"scenario", "fluid.separation_limit_fraction", "numerics.neighbour_skin_fraction"},
+         "`fluid.separation_limit_fraction <= numerics.neighbour_skin_fraction` in a scenario "
+         "with fluid: an adjoining pair must never leave the neighbour list.",
+         [](const RuleInput& in) -> std::vector<RuleViolation> {
+             if (!scenario_has_fluid(in.config.scenario))
+                 return {};
+             const double g = in.config.fluid.separation_limit_fraction;
+             const double skin = in.config.numerics.neighbour_skin_fraction;
+             if (g <= skin)
+                 return {};
+             return {{"fluid.separation_limit_fraction", "got " + format_number(g) +
+                                                             ", expected at most "
+                                                             "numerics.neighbour_skin_fraction = " +
+                                                             format_number(skin)}};
+         }});
+    rules.push_back(
+        {{"confinement.stress_x_mpa", "confinement.stress_y_mpa"},
+         "`confinement.stress_x_mpa` and `confinement.stress_y_mpa` are both 0 (no walls) or "
+         "both positive.",
+         [](const RuleInput& in) -> std::vector<RuleViolation> {
+             const auto& c = in.config.confinement;
+             if ((c.stress_x > 0.0) == (c.stress_y > 0.0))
+                 return {};
+             return {{c.stress_x > 0.0 ? "confinement.stress_y_mpa" : "confinement.stress_x_mpa",
+                      "got 0 while the other axis is confined, expected a positive stress "
+                      "(servo walls hold all four sides)"}};
+         }});
+    rules.push_back(
+        {{"scenario", "fluid.boundary.left", "fluid.boundary.right", "fluid.boundary.bottom",
+          "fluid.boundary.top", "fluid.boundary.left_pressure_mpa",
+          "fluid.boundary.right_pressure_mpa"},
+         "`scenario = \"permeability\"` needs the left and right sides at fixed pressures, the "
+         "left one higher, and the bottom and top sides no_flow.",
+         [](const RuleInput& in) -> std::vector<RuleViolation> {
+             if (in.config.scenario != ScenarioKind::permeability)
+                 return {};
+             const auto& b = in.config.fluid.boundaries;
+             std::vector<RuleViolation> out;
+             const char* names[4] = {"left", "right", "bottom", "top"};
+             for (int side = 0; side < 4; ++side) {
+                 const auto want =
+                     side < 2 ? FluidBoundaryKind::fixed_pressure : FluidBoundaryKind::no_flow;
+                 if (b[static_cast<std::size_t>(side)].kind != want)
+                     out.push_back({std::string("fluid.boundary.") + names[side],
+                                    std::string("expected \"") +
+                                        (side < 2 ? "fixed_pressure" : "no_flow") +
+                                        "\": the permeability test drives flow from the left "
+                                        "side to the right one between sealed sides"});
+             }
+             if (out.empty() && !(b[0].pressure > b[1].pressure))
+                 out.push_back({"fluid.boundary.left_pressure_mpa",
+                                "got " + format_number(b[0].pressure / 1e6) +
+                                    " MPa, expected it above right_pressure_mpa = " +
+                                    format_number(b[1].pressure / 1e6) +
+                                    " MPa (inlet on the left)"});
+             return out;
+         }});
     return rules;
 }
 
@@ -454,6 +513,19 @@ CaseSchema make_schema() {
         {"time", "[time]", "Time integration (spec section 5)."},
         {"output", "[output]", "What is written and how often."},
         {"numerics", "[numerics]", "Numerical parameters that do not change the model."},
+        {"fluid", "[fluid]",
+         "The fluid of the channel-domain model (spec section 8, docs/fluid-model.md): "
+         "channel law, fluid, inventory and the pressure scheme. Used by the permeability "
+         "test."},
+        {"fluid.boundary", "[fluid.boundary]",
+         "The reservoir of each specimen side: `no_flow` (sealed) or `fixed_pressure` "
+         "(held at `SIDE_pressure_mpa`). Default: every side drained at 0 MPa."},
+        {"confinement", "[confinement]",
+         "Servo walls on all four sides bring the specimen to these stresses before the "
+         "test (spec section 6); both 0 (the default) leaves it unconfined, without walls."},
+        {"permeability", "[permeability]",
+         "The permeability test (spec section 12): steady flow from the left to the right "
+         "side, k = Q mu W / (H t (P_in - P_out)) (E26)."},
         {"checkpoint", "[checkpoint]",
          "Periodic checkpoints to `OUT/checkpoint.bin`, from which `hfdem run --resume` "
          "continues (docs/long-runs.md). A checkpoint is also written at the end and when the "
@@ -466,10 +538,12 @@ CaseSchema make_schema() {
     k.push_back(choice<ScenarioKind>(
         "scenario",
         {{scenario_name(ScenarioKind::ucs), ScenarioKind::ucs},
-         {scenario_name(ScenarioKind::brazilian), ScenarioKind::brazilian}},
+         {scenario_name(ScenarioKind::brazilian), ScenarioKind::brazilian},
+         {scenario_name(ScenarioKind::permeability), ScenarioKind::permeability}},
         required_key(),
-        "Which test to run: uniaxial compression between platens, or the Brazilian test (a "
-        "disc between two platens).",
+        "Which test to run: uniaxial compression between platens, the Brazilian test (a "
+        "disc between two platens), or the permeability test (steady flow across a "
+        "rectangle).",
         [](auto& c) -> auto& { return c.scenario; }));
     k.push_back(text(
         "title", optional_key(), "A free label for the case, copied into the outputs.",
@@ -640,6 +714,151 @@ CaseSchema make_schema() {
         "Loops over fewer particles or interactions than this run on one thread (a "
         "parallel region costs more than it saves below it); results never depend on it.",
         [](auto& c) -> auto& { return c.numerics.parallel_min_items; }));
+
+    // [fluid]
+    k.push_back(real(
+        "fluid.zero_load_aperture_m", units::m, positive(), optional_key(),
+        "w0: aperture of two particles that just touch (E15, E16); calibrated by the "
+        "permeability test (Table 1: 7.028e-7 for model A, 5.775e-7 for model B).",
+        [](auto& c) -> auto& { return c.fluid.channel.zero_load_aperture; }));
+    k.push_back(real(
+        "fluid.closure_stress_mpa", mpa, positive(), optional_key(),
+        "sigma_0: F0 = sigma_0 D t is the compressive normal force that halves the aperture "
+        "(E15).",
+        [](auto& c) -> auto& { return c.fluid.channel.closure_stress; }));
+    k.push_back(real(
+        "fluid.viscosity_pa_s", units::pa_s, positive(), optional_key(),
+        "Dynamic viscosity mu of the fluid (E14); the reference fluids are 1e-4 and 0.1.",
+        [](auto& c) -> auto& { return c.fluid.fluid.viscosity; }));
+    k.push_back(real(
+        "fluid.bulk_modulus_gpa", gpa, positive(), optional_key(),
+        "Bulk modulus K_f of the fluid (E17).",
+        [](auto& c) -> auto& { return c.fluid.fluid.bulk_modulus; }));
+    k.push_back(real(
+        "fluid.porosity", none, {gt(0.0), le(1.0)}, optional_key(),
+        "phi: the assumed porosity of a domain (E18); its pore capacity at switch-on is "
+        "phi V_r0.",
+        [](auto& c) -> auto& { return c.fluid.inventory.porosity; }));
+    k.push_back(real(
+        "fluid.initial_saturation", none, {ge(0.0), le(1.0)}, optional_key(),
+        "S_0: every rock domain starts with V_f = S_0 phi V_r0.",
+        [](auto& c) -> auto& { return c.fluid.inventory.initial_saturation; }));
+    k.push_back(real(
+        "fluid.floor_fraction", none, {gt(0.0), le(1.0)}, optional_key(),
+        "eps: a domain's pore capacity never falls below eps phi V_r0.",
+        [](auto& c) -> auto& { return c.fluid.inventory.floor_fraction; }));
+    k.push_back(real(
+        "fluid.separation_limit_fraction", none, {ge(0.0), lt(0.8)}, optional_key(),
+        "g_s / r_min: a pair stays adjoining (a channel) until its gap exceeds g_s; at most "
+        "numerics.neighbour_skin_fraction.",
+        [](auto& c) -> auto& { return c.fluid.separation_limit_fraction; }));
+    k.push_back(choice<FluidScheme>(
+        "fluid.scheme",
+        {{"implicit", FluidScheme::implicit_euler}, {"explicit", FluidScheme::explicit_euler}},
+        optional_key(),
+        "Pressure update: backward Euler on the domain graph (stable for any aperture) or "
+        "the explicit reference scheme (stable only below V_r / (K_f sum C)).",
+        [](auto& c) -> auto& { return c.fluid.solver.scheme; }));
+    k.push_back(choice<FluidLinearSolver>(
+        "fluid.linear_solver",
+        {{"cg", FluidLinearSolver::conjugate_gradient}, {"cholesky", FluidLinearSolver::cholesky}},
+        optional_key(),
+        "Linear solver of the implicit scheme: Jacobi-preconditioned CG (Cholesky when it "
+        "stalls) or sparse Cholesky every step.",
+        [](auto& c) -> auto& { return c.fluid.solver.linear_solver; }));
+    k.push_back(choice<FluidBoundaryKind>(
+        "fluid.boundary.left",
+        {{"no_flow", FluidBoundaryKind::no_flow},
+         {"fixed_pressure", FluidBoundaryKind::fixed_pressure}},
+        optional_key(), "The left side: sealed or held at left_pressure_mpa.",
+        [](auto& c) -> auto& { return c.fluid.boundaries[0].kind; }));
+    k.push_back(real(
+        "fluid.boundary.left_pressure_mpa", mpa, non_negative(), optional_key(),
+        "Pressure of the left side's reservoir when it is fixed_pressure.",
+        [](auto& c) -> auto& { return c.fluid.boundaries[0].pressure; }));
+    k.push_back(choice<FluidBoundaryKind>(
+        "fluid.boundary.right",
+        {{"no_flow", FluidBoundaryKind::no_flow},
+         {"fixed_pressure", FluidBoundaryKind::fixed_pressure}},
+        optional_key(), "The right side: sealed or held at right_pressure_mpa.",
+        [](auto& c) -> auto& { return c.fluid.boundaries[1].kind; }));
+    k.push_back(real(
+        "fluid.boundary.right_pressure_mpa", mpa, non_negative(), optional_key(),
+        "Pressure of the right side's reservoir when it is fixed_pressure.",
+        [](auto& c) -> auto& { return c.fluid.boundaries[1].pressure; }));
+    k.push_back(choice<FluidBoundaryKind>(
+        "fluid.boundary.bottom",
+        {{"no_flow", FluidBoundaryKind::no_flow},
+         {"fixed_pressure", FluidBoundaryKind::fixed_pressure}},
+        optional_key(), "The bottom side: sealed or held at bottom_pressure_mpa.",
+        [](auto& c) -> auto& { return c.fluid.boundaries[2].kind; }));
+    k.push_back(real(
+        "fluid.boundary.bottom_pressure_mpa", mpa, non_negative(), optional_key(),
+        "Pressure of the bottom side's reservoir when it is fixed_pressure.",
+        [](auto& c) -> auto& { return c.fluid.boundaries[2].pressure; }));
+    k.push_back(choice<FluidBoundaryKind>(
+        "fluid.boundary.top",
+        {{"no_flow", FluidBoundaryKind::no_flow},
+         {"fixed_pressure", FluidBoundaryKind::fixed_pressure}},
+        optional_key(), "The top side: sealed or held at top_pressure_mpa.",
+        [](auto& c) -> auto& { return c.fluid.boundaries[3].kind; }));
+    k.push_back(real(
+        "fluid.boundary.top_pressure_mpa", mpa, non_negative(), optional_key(),
+        "Pressure of the top side's reservoir when it is fixed_pressure.",
+        [](auto& c) -> auto& { return c.fluid.boundaries[3].pressure; }));
+
+    // [confinement]
+    k.push_back(real(
+        "confinement.stress_x_mpa", mpa, non_negative(), optional_key(),
+        "Target stress of the left and right servo walls (compression positive).",
+        [](auto& c) -> auto& { return c.confinement.stress_x; }));
+    k.push_back(real(
+        "confinement.stress_y_mpa", mpa, non_negative(), optional_key(),
+        "Target stress of the bottom and top servo walls.",
+        [](auto& c) -> auto& { return c.confinement.stress_y; }));
+    k.push_back(real(
+        "confinement.tolerance", none, {gt(0.0), lt(1.0)}, optional_key(),
+        "Equilibrium: every wall stress within this fraction of its target...",
+        [](auto& c) -> auto& { return c.confinement.tolerance; }));
+    k.push_back(integer(
+        "confinement.check_steps", units::steps, {ge(1.0), {}}, optional_key(),
+        "... checked every this many steps ...",
+        [](auto& c) -> auto& { return c.confinement.check_steps; }));
+    k.push_back(integer(
+        "confinement.checks_in_a_row", none, {ge(1.0), {}}, optional_key(),
+        "... at this many checks in a row.",
+        [](auto& c) -> auto& { return c.confinement.checks_in_a_row; }));
+    k.push_back(integer(
+        "confinement.max_steps", units::steps, {ge(1.0), {}}, optional_key(),
+        "The run stops with an error when equilibrium is not reached within this many steps.",
+        [](auto& c) -> auto& { return c.confinement.max_steps; }));
+
+    // [permeability]
+    k.push_back(real(
+        "permeability.steady_tolerance", none, {gt(0.0), le(0.1)}, optional_key(),
+        "Steady state: |Q_in - Q_out| and the change of Q_in over a fluid step are both below "
+        "this fraction of Q_in.",
+        [](auto& c) -> auto& { return c.permeability.steady_tolerance; }));
+    k.push_back(real(
+        "permeability.fluid_step_growth", none, {ge(1.0), le(10.0)}, optional_key(),
+        "The fluid-only steps toward steady state start at the mechanical step and grow by "
+        "this factor (the implicit scheme is stable for any step).",
+        [](auto& c) -> auto& { return c.permeability.fluid_step_growth; }));
+    k.push_back(integer(
+        "permeability.max_fluid_steps", units::steps, {ge(1.0), {}}, optional_key(),
+        "The test stops with an error when the flow is not steady after this many fluid "
+        "steps.",
+        [](auto& c) -> auto& { return c.permeability.max_fluid_steps; }));
+    k.push_back(integer(
+        "permeability.settle_max_steps", units::steps, {ge(0.0), {}}, optional_key(),
+        "At most this many coupled steps (fluid forces on) between the two steady solves, in "
+        "which the skeleton settles under the seepage forces; 0 keeps it as consolidated.",
+        [](auto& c) -> auto& { return c.permeability.settle_max_steps; }));
+    k.push_back(real(
+        "permeability.settle_kinetic_fraction", none, {gt(0.0), lt(1.0)}, optional_key(),
+        "The skeleton has settled once its kinetic energy is below this fraction of its peak "
+        "in the coupled phase (checked every 1000 steps).",
+        [](auto& c) -> auto& { return c.permeability.settle_kinetic_fraction; }));
 
     // [checkpoint]
     k.push_back(real(

@@ -3,6 +3,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/table_writers.hpp"
+#include "io/vtk_writer.hpp"
 
 #include <stdexcept>
 
@@ -42,6 +43,22 @@ void write_scenario_result(const std::filesystem::path& dir, const ScenarioResul
     write_file_atomically(dir / "cracks.csv", cracks_csv(result.cracks));
     write_file_atomically(dir / "particles.csv", particles_csv(result.particles));
     write_file_atomically(dir / "bonds.csv", bonds_csv(result.bonds, result.thickness));
+    if (result.snapshots.empty())
+        return;
+    // Each snapshot is two datasets (parts 0 and 1) of one time step of the series.
+    std::filesystem::create_directories(dir / "snapshots");
+    PvdSeries series(dir / "snapshots.pvd");
+    for (const Snapshot& s : result.snapshots) {
+        const std::string particles = "snapshots/" + s.label + "_particles.vtp";
+        write_vtp(dir / particles, s.particles);
+        series.add(s.time, particles, 0);
+        if (s.domains.points.empty())
+            continue;
+        const std::string domains = "snapshots/" + s.label + "_domains.vtp";
+        write_vtp(dir / domains, s.domains);
+        series.add(s.time, domains, 1);
+    }
+    series.write();
 }
 
 } // namespace hfdem

@@ -22,6 +22,9 @@ struct Bond {
     double moment = 0.0;               // M_theta (E7)
     double normal_force = 0.0;         // F_n spring, last evaluation (compression positive)
     bool intact = true;
+    // Part of the flow network (spec section 8; kept by fluid/fluid_coupling.cpp): set
+    // when bonded or touching, cleared once the gap exceeds the separation limit g_s.
+    bool adjoining = false;
 };
 
 using Bonds = std::vector<Bond>;

@@ -18,6 +18,9 @@ struct Contact {
     double width = 0.0;        // D (E2), for stresses (E21)
     double shear_force = 0.0;  // spring shear force, history carried across rebuilds
     double normal_force = 0.0; // spring normal force of the last evaluation (0 if apart)
+    // Part of the flow network (spec section 8; kept by fluid/fluid_coupling.cpp): set
+    // when bonded or touching, cleared once the gap exceeds the separation limit g_s.
+    bool adjoining = false;
 };
 
 using Contacts = std::vector<Contact>;

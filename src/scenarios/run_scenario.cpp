@@ -1,5 +1,6 @@
 #include "scenarios/run_scenario.hpp"
 
+#include "scenarios/permeability_test.hpp"
 #include "scenarios/platen_test.hpp"
 #include "scenarios/specimen_setup.hpp"
 
@@ -11,6 +12,8 @@ ScenarioResult run_scenario(const CaseConfig& config, const RunOptions& options)
         return run_ucs(config, options);
     case ScenarioKind::brazilian:
         return run_brazilian(config, options);
+    case ScenarioKind::permeability:
+        return run_permeability(config, options);
     }
     return {};
 }

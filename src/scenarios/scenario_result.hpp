@@ -3,11 +3,13 @@
 #include "fracture/crack.hpp"
 #include "model/bonds.hpp"
 #include "model/particles.hpp"
+#include "scenarios/snapshot.hpp"
 
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace hfdem {
 
@@ -20,6 +22,9 @@ struct ScenarioResult {
     Particles particles;
     Bonds bonds;
     double thickness = 1.0;
+    // ParaView snapshots, in time order: written as snapshots/LABEL_particles.vtp and
+    // LABEL_domains.vtp, listed in snapshots.pvd.
+    std::vector<Snapshot> snapshots;
     // The signal that stopped the run before its end (SIGINT, SIGTERM), 0 when it ran
     // to its end; the report is then partial and summary["interrupted"] is true.
     int stop_signal = 0;

@@ -19,6 +19,30 @@ MechanicsParameters mechanics_parameters(const CaseConfig& config) {
     return mechanics;
 }
 
+FluidParameters fluid_parameters(const CaseConfig& config) {
+    FluidParameters fluid;
+    fluid.channel = config.fluid.channel;
+    fluid.fluid = config.fluid.fluid;
+    fluid.inventory = config.fluid.inventory;
+    fluid.separation_limit = config.fluid.separation_limit_fraction * config.packing.radius_min;
+    fluid.boundaries = config.fluid.boundaries;
+    fluid.solver = config.fluid.solver;
+    return fluid;
+}
+
+std::vector<std::int32_t> borehole_ring_particles(const Packing& packing) {
+    std::vector<std::int32_t> ring;
+    for (std::size_t k = 0; k < packing.roles.size(); ++k)
+        if (packing.roles[k] == PackingRole::borehole_ring)
+            ring.push_back(static_cast<std::int32_t>(k));
+    return ring;
+}
+
+std::array<bool, 4> confinement_walls(const CaseConfig& config) {
+    const bool confined = config.confinement.stress_x > 0.0 && config.confinement.stress_y > 0.0;
+    return {confined, confined, confined, confined};
+}
+
 Specimen build_specimen(const CaseConfig& config, const std::array<bool, 4>& active_walls) {
     Specimen specimen;
     specimen.packing = pack_specimen(config.packing);

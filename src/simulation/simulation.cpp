@@ -116,11 +116,39 @@ void Simulation::step() {
     compute_contact_forces();
     compute_wall_forces();
     gather_forces();
+    couple_fluid();
     record_broken_bonds();
     integrate_particles();
     move_walls();
     time_ += dt_;
     ++step_;
+}
+
+void Simulation::enable_fluid(const FluidParameters& parameters,
+                              std::span<const std::int32_t> borehole_ring, double width,
+                              double height) {
+    if (neighbours_stale_)
+        rebuild_neighbours(); // the contacts that touch now are part of the network
+    fluid_.start(parameters, particles_, bonds_, contacts_, borehole_ring, width, height,
+                 parameters_.rock.thickness);
+}
+
+void Simulation::step_fluid_only(double dt) {
+    fluid_.step(particles_, bonds_, contacts_, dt);
+}
+
+void Simulation::couple_fluid() {
+    // Apertures from this step's spring forces, the pressure update over dt, and the
+    // pressure and drag forces (E19, E20) added to the particles before they move.
+    if (!fluid_.enabled())
+        return;
+    fluid_.step(particles_, bonds_, contacts_, dt_);
+    const auto force = fluid_.fluid_force();
+    const auto moment = fluid_.fluid_moment();
+    for (std::size_t p = 0; p < particles_.size(); ++p) {
+        particles_.force[p] += force[p];
+        particles_.moment[p] += moment[p];
+    }
 }
 
 void Simulation::update_neighbours_if_needed() {

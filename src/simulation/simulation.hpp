@@ -1,5 +1,6 @@
 #pragma once
 
+#include "fluid/fluid_coupling.hpp"
 #include "fracture/crack.hpp"
 #include "mechanics/incidence.hpp"
 #include "mechanics/neighbour_grid.hpp"
@@ -13,6 +14,7 @@
 #include "simulation/simulation_state.hpp"
 
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -48,11 +50,24 @@ class Simulation {
     void step();
     void run(std::int64_t steps);
 
+    // Switches the fluid on (spec sections 8-9): from the next step on, every step
+    // runs the fluid stage between the force evaluation and the integration. The
+    // outline [0, width] x [0, height] decides which side a boundary channel drains to.
+    void enable_fluid(const FluidParameters& parameters,
+                      std::span<const std::int32_t> borehole_ring, double width, double height);
+    // One fluid step of length dt on the skeleton as it is (no mechanics, no forces
+    // applied, the mechanical time does not advance): the steady-state phase of the
+    // permeability test. The fluid's own clock advances.
+    void step_fluid_only(double dt);
+    FluidCoupling& fluid() { return fluid_; }
+    const FluidCoupling& fluid() const { return fluid_; }
+
     // The whole mutable state, as plain data (for checkpoints), and back: after
     // restore(state()) the simulation continues bit-identically. restore() checks the
     // records against each other and throws std::invalid_argument when they disagree.
+    // A state with the fluid on needs the case's fluid parameters.
     SimulationState state() const;
-    void restore(const SimulationState& state);
+    void restore(const SimulationState& state, const FluidParameters* fluid = nullptr);
 
     Particles& particles() { return particles_; }
     const Particles& particles() const { return particles_; }
@@ -88,6 +103,7 @@ class Simulation {
     void compute_contact_forces();
     void compute_wall_forces();
     void gather_forces();
+    void couple_fluid();
     void integrate_particles();
     void move_walls();
     void record_broken_bonds();
@@ -102,6 +118,7 @@ class Simulation {
     Contacts contacts_;
     WallContacts wall_contacts_;
     CrackCatalogue cracks_;
+    FluidCoupling fluid_;
 
     std::vector<PairForce> bond_forces_;
     std::vector<PairForce> contact_forces_;

@@ -108,10 +108,13 @@ SimulationState Simulation::state() const {
     s.stable_time_step_estimate = stable_time_step_estimate_;
     s.time = time_;
     s.step = step_;
+    s.fluid = fluid_.state();
     return s;
 }
 
-void Simulation::restore(const SimulationState& s) {
+void Simulation::restore(const SimulationState& s, const FluidParameters* fluid) {
+    if (s.fluid.enabled && fluid == nullptr)
+        inconsistent("the state has a fluid but no fluid parameters were given");
     // Checked before anything is replaced: a refused state leaves the simulation as it was.
     check_particles(s.particles);
     check_records(s);
@@ -142,6 +145,9 @@ void Simulation::restore(const SimulationState& s) {
     bond_incidence_.build(n, bonds_);
     contact_incidence_.build(n, contacts_);
     build_bonded_partners();
+    fluid_ = FluidCoupling{};
+    if (s.fluid.enabled)
+        fluid_.restore(*fluid, s.fluid, particles_, parameters_.rock.thickness);
 }
 
 } // namespace hfdem

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "core/vec2.hpp"
+#include "fluid/fluid_coupling.hpp"
 #include "fracture/crack.hpp"
 #include "mechanics/pair_force.hpp"
 #include "model/bonds.hpp"
@@ -36,6 +37,9 @@ struct SimulationState {
     std::vector<double> wall_position_at_rebuild;
     bool neighbours_stale = true;
     std::int64_t neighbour_rebuilds = 0;
+
+    // The fluid stage (enabled = false when the run has no fluid).
+    FluidState fluid;
 
     double time_step = 0.0;
     double stable_time_step_estimate = 0.0;

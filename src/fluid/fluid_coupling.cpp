@@ -1,0 +1,402 @@
+#include "fluid/fluid_coupling.hpp"
+
+#include "core/error.hpp"
+#include "fluid/corner_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace hfdem {
+
+namespace {
+
+std::size_t at(std::int32_t i) {
+    return static_cast<std::size_t>(i);
+}
+
+// The gap d - r_i - r_j of a pair at the current positions.
+double pair_gap(const Particles& p, std::int32_t i, std::int32_t j) {
+    return norm(p.position[at(j)] - p.position[at(i)]) - p.radius[at(i)] - p.radius[at(j)];
+}
+
+// Spec section 8: adjoining when bonded or touching; stays so while the gap is below
+// g_s; once past g_s only contact makes it adjoin again.
+bool adjoins(bool bonded, bool was_adjoining, double gap, double separation_limit) {
+    return bonded || gap <= 0.0 || (was_adjoining && gap < separation_limit);
+}
+
+} // namespace
+
+void FluidCoupling::start(const FluidParameters& parameters, const Particles& particles,
+                          Bonds& bonds, Contacts& contacts,
+                          std::span<const std::int32_t> borehole_ring, double width, double height,
+                          double thickness) {
+    if (!(parameters.separation_limit >= 0.0) || !(thickness > 0.0) || !(width > 0.0) ||
+        !(height > 0.0))
+        throw std::invalid_argument("FluidCoupling::start: bad separation limit or outline");
+    parameters_ = parameters;
+    solver_ = PressureSolver(parameters.solver);
+    width_ = width;
+    height_ = height;
+    thickness_ = thickness;
+    borehole_ring_.assign(borehole_ring.begin(), borehole_ring.end());
+    time_ = 0.0;
+    statistics_ = {};
+    for (Bond& b : bonds)
+        b.adjoining = false;
+    for (Contact& c : contacts)
+        c.adjoining = false;
+    collect_adjoining(particles, bonds, contacts);
+    rebuild_network(particles.position, particles.radius);
+
+    network_.update_areas(particles.position);
+    const auto domains = static_cast<std::size_t>(network_.domain_count());
+    domain_volume_scratch_.resize(domains);
+    for (std::size_t d = 0; d < domains; ++d)
+        domain_volume_scratch_[d] = network_.domains()[d].area * thickness_;
+    inventory_.initialise(domain_volume_scratch_, parameters_.inventory,
+                          parameters_.fluid.bulk_modulus);
+    const std::int32_t hole = network_.borehole_domain();
+    if (!borehole_ring_.empty() && hole >= 0) {
+        const double solid =
+            domain_solid_area(network_, hole, particles.position, particles.radius) * thickness_;
+        inventory_.make_open_cavity(hole, solid, parameters_.inventory);
+    }
+    set_solver_topology();
+    balance_.start(inventory_);
+    fluid_force_.assign(particles.size(), Vec2{});
+    fluid_moment_.assign(particles.size(), 0.0);
+    enabled_ = true;
+}
+
+void FluidCoupling::saturate_all() {
+    for (std::size_t d = 0; d < inventory_.size(); ++d)
+        inventory_.fill_to_pressure(static_cast<int>(d), 0.0);
+    balance_.start(inventory_);
+}
+
+bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds,
+                                      Contacts& contacts) {
+    pairs_.clear();
+    sources_.clear();
+    const double limit = parameters_.separation_limit;
+    for (std::size_t k = 0; k < bonds.size(); ++k) {
+        Bond& b = bonds[k];
+        b.adjoining = adjoins(b.intact, b.adjoining, pair_gap(particles, b.i, b.j), limit);
+        if (b.adjoining) {
+            pairs_.emplace_back(b.i, b.j);
+            sources_.push_back({static_cast<std::int32_t>(k), false});
+        }
+    }
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+        Contact& c = contacts[k];
+        c.adjoining = adjoins(false, c.adjoining, pair_gap(particles, c.i, c.j), limit);
+        if (c.adjoining) {
+            pairs_.emplace_back(c.i, c.j);
+            sources_.push_back({static_cast<std::int32_t>(k), true});
+        }
+    }
+    return pairs_ != network_pairs_;
+}
+
+void FluidCoupling::rebuild_network(std::span<const Vec2> position,
+                                    std::span<const double> radius) {
+    network_.rebuild({position, radius, pairs_, borehole_ring_, width_, height_});
+    network_pairs_ = pairs_;
+    network_position_.assign(position.begin(), position.end());
+    index_corner_domains();
+}
+
+void FluidCoupling::index_corner_domains() {
+    corner_domain_.resize(network_.corners().size());
+    for (std::int32_t d = 0; d < network_.domain_count(); ++d) {
+        const FlowDomain& domain = network_.domains()[at(d)];
+        std::fill(corner_domain_.begin() + domain.corner_begin,
+                  corner_domain_.begin() + domain.corner_end, d);
+    }
+}
+
+void FluidCoupling::change_topology(const Particles& particles) {
+    const std::span<const Vec2> position = particles.position;
+    next_network_.rebuild({position, particles.radius, pairs_, borehole_ring_, width_, height_});
+    transfer_.compute(network_, next_network_, position);
+
+    const auto domains = static_cast<std::size_t>(next_network_.domain_count());
+    DomainInventory next;
+    next.fluid_volume.assign(domains, 0.0);
+    next.solid_volume.assign(domains, 0.0);
+    next.floor_volume.assign(domains, 0.0);
+    next.apparent_volume.resize(domains);
+    next.pressure.assign(domains, 0.0);
+    next.kind.assign(domains, DomainKind::rock);
+    next.hit_floor.assign(domains, 0);
+    next.saturated_dry.assign(domains, 0);
+    next.bulk_modulus = inventory_.bulk_modulus;
+    next.counters = inventory_.counters;
+
+    // V_f, V_s and the floor are additive and shared by area (spec section 8); the
+    // fluid of a region that opened to the outside leaves through the side it met.
+    std::array<double, 4> outflow{};
+    transfer_.apply(inventory_.fluid_volume, next.fluid_volume, &outflow);
+    transfer_.apply(inventory_.solid_volume, next.solid_volume);
+    transfer_.apply(inventory_.floor_volume, next.floor_volume);
+    for (WallSide side : all_wall_sides)
+        if (outflow[static_cast<std::size_t>(side)] != 0.0)
+            balance_.add_outflow(side, outflow[static_cast<std::size_t>(side)]);
+
+    next_network_.update_areas(position);
+    const InventoryParameters& rule = parameters_.inventory;
+    for (std::size_t d = 0; d < domains; ++d) {
+        const double v = next_network_.domains()[d].area * thickness_;
+        if (!(v > 0.0))
+            throw SimulationError(fmt::format(
+                "fluid: domain {} of the new flow network has a non-positive area {:.6g} m^2 "
+                "(particles overlap across a channel)",
+                d, next_network_.domains()[d].area));
+        next.apparent_volume[d] = v;
+        if (transfer_.unsourced(static_cast<std::int32_t>(d))) {
+            // Enclosed where no domain was: a dry rock domain (no fluid is created).
+            next.solid_volume[d] = (1.0 - rule.porosity) * v;
+            next.floor_volume[d] = rule.floor_fraction * rule.porosity * v;
+            next.fluid_volume[d] = 0.0;
+        }
+    }
+    const std::int32_t hole = next_network_.borehole_domain();
+    if (!borehole_ring_.empty() && hole >= 0)
+        next.kind[at(hole)] = DomainKind::cavity;
+    next.refresh_pressures();
+
+    std::swap(network_, next_network_);
+    inventory_ = std::move(next);
+    network_pairs_ = pairs_;
+    network_position_.assign(position.begin(), position.end());
+    index_corner_domains();
+    set_solver_topology();
+    ++statistics_.topology_changes;
+}
+
+void FluidCoupling::set_solver_topology() {
+    const auto channels = network_.channels();
+    node_a_.resize(channels.size());
+    node_b_.resize(channels.size());
+    for (std::size_t k = 0; k < channels.size(); ++k) {
+        std::int32_t a = channels[k].plus_side, b = channels[k].minus_side;
+        if (!is_domain(a) && !is_domain(b)) {
+            // The outside on both sides (a chain hanging off the specimen): it carries
+            // nothing; a self-loop of domain 0 says so to the solver.
+            a = 0;
+            b = 0;
+        }
+        node_a_[k] = a;
+        node_b_[k] = b;
+    }
+    const std::size_t m = channels.size();
+    normal_force_.resize(m);
+    opening_.resize(m);
+    radius_i_.resize(m);
+    radius_j_.resize(m);
+    aperture_.resize(m);
+    conductance_.resize(m);
+    domain_volume_scratch_.resize(inventory_.size());
+    if (network_.domain_count() > 0)
+        solver_.set_topology({network_.domain_count(), node_a_, node_b_});
+}
+
+void FluidCoupling::update_apparent_volumes(std::span<const Vec2> position) {
+    network_.update_areas(position);
+    const auto domains = network_.domains();
+    for (std::size_t d = 0; d < domains.size(); ++d) {
+        const double v = domains[d].area * thickness_;
+        if (!(v > 0.0))
+            throw SimulationError(
+                fmt::format("fluid: domain {} has a non-positive area {:.6g} m^2 (particles "
+                            "crossed a channel: the mechanics went unstable)",
+                            d, domains[d].area));
+        domain_volume_scratch_[d] = v;
+    }
+    inventory_.update_apparent_volumes(domain_volume_scratch_);
+}
+
+void FluidCoupling::evaluate_apertures(const Particles& particles, const Bonds& bonds,
+                                       const Contacts& contacts) {
+    for (std::size_t k = 0; k < sources_.size(); ++k) {
+        const ChannelSource s = sources_[k];
+        std::int32_t i = 0, j = 0;
+        double force = 0.0, rest = 0.0;
+        if (s.contact) {
+            const Contact& c = contacts[at(s.index)];
+            i = c.i;
+            j = c.j;
+            force = c.normal_force;
+            rest = particles.radius[at(i)] + particles.radius[at(j)];
+        } else {
+            const Bond& b = bonds[at(s.index)];
+            i = b.i;
+            j = b.j;
+            force = b.normal_force;
+            // d0: L0 while bonded (E15/E16 about the bond's rest length); a broken
+            // record is a contact, zero force at touch.
+            rest = b.intact ? b.rest_distance : particles.radius[at(i)] + particles.radius[at(j)];
+        }
+        normal_force_[k] = force;
+        opening_[k] = norm(particles.position[at(j)] - particles.position[at(i)]) - rest;
+        radius_i_[k] = particles.radius[at(i)];
+        radius_j_[k] = particles.radius[at(j)];
+    }
+    evaluate_channels({normal_force_, opening_, radius_i_, radius_j_}, parameters_.channel,
+                      parameters_.fluid, thickness_, aperture_, conductance_);
+}
+
+double FluidCoupling::side_pressure(std::int32_t side) const {
+    if (is_domain(side))
+        return inventory_.pressure[at(side)];
+    const FluidBoundary& b = parameters_.boundaries[static_cast<std::size_t>(boundary_side(side))];
+    return b.kind == FluidBoundaryKind::fixed_pressure ? b.pressure : 0.0;
+}
+
+void FluidCoupling::compute_forces(const Particles& particles) {
+    std::fill(fluid_force_.begin(), fluid_force_.end(), Vec2{});
+    std::fill(fluid_moment_.begin(), fluid_moment_.end(), 0.0);
+    const double t = thickness_;
+    const auto corners = network_.corners();
+    // E19, gathered per particle in corner order (deterministic).
+    for (std::size_t p = 0; p < particles.size(); ++p) {
+        Vec2 f{};
+        for (const std::int32_t q : network_.particle_corners(static_cast<std::int32_t>(p))) {
+            const double pressure = inventory_.pressure[at(corner_domain_[at(q)])];
+            if (pressure == 0.0)
+                continue;
+            const CornerDirections e = corner_directions(corners[at(q)], particles.position);
+            f += (pressure * particles.radius[p] * t) * arc_pressure_direction(e.e_a, e.e_b);
+        }
+        fluid_force_[p] = f;
+    }
+    // E20: the drag of the channel flow on both walls, in channel order.
+    const auto channels = network_.channels();
+    for (std::size_t k = 0; k < channels.size(); ++k) {
+        const FlowChannel& c = channels[k];
+        if (c.plus_side == c.minus_side)
+            continue;
+        const bool sealed = [&] {
+            for (const std::int32_t side : {c.plus_side, c.minus_side})
+                if (!is_domain(side) &&
+                    parameters_.boundaries[static_cast<std::size_t>(boundary_side(side))].kind ==
+                        FluidBoundaryKind::no_flow)
+                    return true;
+            return false;
+        }();
+        if (sealed)
+            continue;
+        const double dp = side_pressure(c.plus_side) - side_pressure(c.minus_side);
+        if (dp == 0.0)
+            continue;
+        const Vec2 delta = particles.position[at(c.j)] - particles.position[at(c.i)];
+        const Vec2 n = delta / norm(delta);
+        const Vec2 s = perp(n);
+        const double f = 0.5 * aperture_[k] * dp * t; // (w / 2) (P+ - P-) t
+        fluid_force_[at(c.i)] -= f * s;
+        fluid_force_[at(c.j)] -= f * s;
+        fluid_moment_[at(c.i)] -= particles.radius[at(c.i)] * f;
+        fluid_moment_[at(c.j)] += particles.radius[at(c.j)] * f;
+    }
+}
+
+void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& contacts, double dt) {
+    if (!enabled_)
+        return;
+    if (collect_adjoining(particles, bonds, contacts))
+        change_topology(particles);
+    update_apparent_volumes(particles.position);
+    evaluate_apertures(particles, bonds, contacts);
+    const Injection injection{injection_rate_ != 0.0 ? network_.borehole_domain() : -1,
+                              injection_rate_};
+    side_inflow_rate_ = {};
+    if (network_.domain_count() > 0) {
+        statistics_.last_step =
+            solver_.step(inventory_, conductance_, parameters_.boundaries, injection, dt, balance_);
+        const auto volumes = solver_.channel_volumes();
+        for (std::size_t k = 0; k < volumes.size(); ++k) {
+            // q from node_a to node_b: into the specimen when it leaves a reservoir.
+            if (!is_domain(node_a_[k]))
+                side_inflow_rate_[static_cast<std::size_t>(boundary_side(node_a_[k]))] +=
+                    volumes[k] / dt;
+            else if (!is_domain(node_b_[k]))
+                side_inflow_rate_[static_cast<std::size_t>(boundary_side(node_b_[k]))] -=
+                    volumes[k] / dt;
+        }
+        const double bound = statistics_.last_step.explicit_stable_dt;
+        if (std::isfinite(bound) && bound > 0.0)
+            statistics_.max_explicit_stable_dt_ratio =
+                std::max(statistics_.max_explicit_stable_dt_ratio, dt / bound);
+    }
+    compute_forces(particles);
+    last_dt_ = dt;
+    time_ += dt;
+    ++statistics_.steps;
+}
+
+double FluidCoupling::channel_flow_rate(std::size_t channel) const {
+    const auto volumes = solver_.channel_volumes();
+    if (last_dt_ <= 0.0 || channel >= volumes.size())
+        return 0.0;
+    return volumes[channel] / last_dt_;
+}
+
+FluidBalanceReport FluidCoupling::balance_report() const {
+    return evaluate_fluid_balance(balance_, inventory_);
+}
+
+double FluidCoupling::borehole_pressure() const {
+    const std::int32_t d = network_.borehole_domain();
+    return d >= 0 ? inventory_.pressure[at(d)] : 0.0;
+}
+
+FluidState FluidCoupling::state() const {
+    FluidState s;
+    s.enabled = enabled_;
+    s.network_pairs = network_pairs_;
+    s.network_position = network_position_;
+    s.borehole_ring = borehole_ring_;
+    s.width = width_;
+    s.height = height_;
+    s.inventory = inventory_;
+    s.balance = balance_;
+    s.injection_rate = injection_rate_;
+    s.time = time_;
+    s.topology_changes = statistics_.topology_changes;
+    s.steps = statistics_.steps;
+    return s;
+}
+
+void FluidCoupling::restore(const FluidParameters& parameters, const FluidState& state,
+                            const Particles& particles, double thickness) {
+    enabled_ = state.enabled;
+    if (!enabled_)
+        return;
+    parameters_ = parameters;
+    solver_ = PressureSolver(parameters.solver);
+    width_ = state.width;
+    height_ = state.height;
+    thickness_ = thickness;
+    borehole_ring_ = state.borehole_ring;
+    pairs_ = state.network_pairs;
+    rebuild_network(state.network_position, particles.radius);
+    if (static_cast<std::size_t>(network_.domain_count()) != state.inventory.size())
+        throw std::invalid_argument(
+            fmt::format("fluid state: {} domains in the inventory, the network has {}",
+                        state.inventory.size(), network_.domain_count()));
+    inventory_ = state.inventory;
+    balance_ = state.balance;
+    injection_rate_ = state.injection_rate;
+    time_ = state.time;
+    statistics_ = {};
+    statistics_.topology_changes = state.topology_changes;
+    statistics_.steps = state.steps;
+    set_solver_topology();
+    fluid_force_.assign(particles.size(), Vec2{});
+    fluid_moment_.assign(particles.size(), 0.0);
+}
+
+} // namespace hfdem

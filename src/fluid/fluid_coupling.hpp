@@ -1,0 +1,169 @@
+#pragma once
+
+// The fluid half of a coupled step (spec sections 8 and 9): which pairs adjoin, the
+// flow network they form, the channel apertures from the pairs' spring forces, the
+// pressure update of the domains and the fluid forces on the particles. The engine
+// (simulation/) calls step() once per mechanical step between the force evaluation
+// and the integration; docs/fluid-model.md describes every choice.
+
+#include "core/vec2.hpp"
+#include "fluid/channel_law.hpp"
+#include "fluid/domain_inventory.hpp"
+#include "fluid/domain_transfer.hpp"
+#include "fluid/flow_network.hpp"
+#include "fluid/fluid_balance.hpp"
+#include "fluid/fluid_graph.hpp"
+#include "fluid/pressure_solver.hpp"
+#include "model/bonds.hpp"
+#include "model/contacts.hpp"
+#include "model/particles.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace hfdem {
+
+// Everything the fluid stage is configured with, SI units.
+struct FluidParameters {
+    ChannelLawParameters channel; // w0, sigma_0 (E15, E16)
+    FluidProperties fluid;        // mu, K_f (E14, E17)
+    InventoryParameters inventory;
+    // g_s: a pair stays adjoining while its gap d - r_i - r_j stays below this; once
+    // past it, only contact makes it adjoin again (spec section 8). Must not exceed
+    // the neighbour skin, so no adjoining contact leaves the candidate list.
+    double separation_limit = 0.25e-3; // m
+    FluidBoundaries boundaries{};      // per side: no_flow or fixed_pressure
+    PressureSolverOptions solver;
+};
+
+// Where the pair of one channel is held: bonds()[index] or contacts()[index].
+struct ChannelSource {
+    std::int32_t index = 0;
+    bool contact = false;
+    bool operator==(const ChannelSource&) const = default;
+};
+
+// What the fluid stage keeps between steps beyond the records' adjoining flags: the
+// checkpoint's share of the fluid (the network is rebuilt from `network_pairs` at
+// `network_position`, which reproduces its numbering exactly).
+struct FluidState {
+    bool enabled = false;
+    std::vector<ParticlePair> network_pairs;
+    std::vector<Vec2> network_position;
+    std::vector<std::int32_t> borehole_ring;
+    double width = 0.0; // the specimen outline of the nearest-side rule
+    double height = 0.0;
+    DomainInventory inventory;
+    FluidBalance balance;
+    double injection_rate = 0.0; // m^3/s into the borehole domain
+    double time = 0.0;           // fluid time, s (advances in fluid-only steps too)
+    std::int64_t topology_changes = 0;
+    std::int64_t steps = 0;
+};
+
+// Counters of what the stage did, cumulative since start().
+struct FluidStageStatistics {
+    std::int64_t steps = 0;
+    std::int64_t topology_changes = 0;
+    double max_explicit_stable_dt_ratio = 0.0; // max over steps of dt / explicit bound
+    FluidStepReport last_step;
+};
+
+class FluidCoupling {
+  public:
+    // Switches the fluid on: marks every bonded or touching pair adjoining, builds the
+    // network, fills every rock domain to S_0 (E18) and makes the borehole domain (the
+    // face of `borehole_ring`, if any) an open cavity. `outline` is the specimen's
+    // [0, width] x [0, height] (for the nearest-side rule of the outer boundary).
+    void start(const FluidParameters& parameters, const Particles& particles, Bonds& bonds,
+               Contacts& contacts, std::span<const std::int32_t> borehole_ring, double width,
+               double height, double thickness);
+    bool enabled() const { return enabled_; }
+
+    // One coupled step of length dt at the current positions: adjacency (updating the
+    // records' flags), topology change with the conservative transfer, V_r, apertures,
+    // the pressure update and the fluid forces (fluid_force(), fluid_moment()).
+    // Allocation-free while the topology does not change.
+    void step(const Particles& particles, Bonds& bonds, Contacts& contacts, double dt);
+
+    // The constant-rate source into the borehole domain (spec section 10).
+    void set_injection_rate(double rate) { injection_rate_ = rate; }
+    double injection_rate() const { return injection_rate_; }
+    // Fixes the inventory for a saturated start: every domain full at 0 Pa (the
+    // permeability test). Resets the balance.
+    void saturate_all();
+    void set_boundaries(const FluidBoundaries& boundaries) { parameters_.boundaries = boundaries; }
+
+    // Results of the last step.
+    std::span<const Vec2> fluid_force() const { return fluid_force_; }
+    std::span<const double> fluid_moment() const { return fluid_moment_; }
+    std::span<const double> aperture() const { return aperture_; }
+    std::span<const double> conductance() const { return conductance_; }
+    std::span<const ChannelSource> channel_sources() const { return sources_; }
+    // Flow rate through each channel in the last step, from its plus to its minus side.
+    double channel_flow_rate(std::size_t channel) const;
+    // Flow into the specimen through each side in the last step (m^3/s, negative: out).
+    const std::array<double, 4>& side_inflow_rate() const { return side_inflow_rate_; }
+    const FlowNetwork& network() const { return network_; }
+    const DomainInventory& inventory() const { return inventory_; }
+    const FluidBalance& balance() const { return balance_; }
+    FluidBalanceReport balance_report() const;
+    const FluidParameters& parameters() const { return parameters_; }
+    const FluidStageStatistics& statistics() const { return statistics_; }
+    std::int32_t borehole_domain() const { return network_.borehole_domain(); }
+    double borehole_pressure() const;
+    double time() const { return time_; }
+
+    FluidState state() const;
+    // Continues from a state() taken with the same records (bonds, contacts) in place.
+    void restore(const FluidParameters& parameters, const FluidState& state,
+                 const Particles& particles, double thickness);
+
+  private:
+    // Updates the records' adjoining flags and fills pairs_/sources_; true when the
+    // adjoining set differs from the network's.
+    bool collect_adjoining(const Particles& particles, Bonds& bonds, Contacts& contacts);
+    void rebuild_network(std::span<const Vec2> position, std::span<const double> radius);
+    void index_corner_domains();
+    void change_topology(const Particles& particles);
+    void set_solver_topology();
+    void update_apparent_volumes(std::span<const Vec2> position);
+    void evaluate_apertures(const Particles& particles, const Bonds& bonds,
+                            const Contacts& contacts);
+    void compute_forces(const Particles& particles);
+    double side_pressure(std::int32_t side) const;
+
+    FluidParameters parameters_;
+    bool enabled_ = false;
+    double width_ = 0.0;
+    double height_ = 0.0;
+    double thickness_ = 1.0;
+    double injection_rate_ = 0.0;
+    double time_ = 0.0;
+    std::vector<std::int32_t> borehole_ring_;
+
+    FlowNetwork network_;
+    FlowNetwork next_network_; // the other buffer of a topology change
+    DomainTransfer transfer_;
+    DomainInventory inventory_;
+    FluidBalance balance_;
+    PressureSolver solver_;
+    FluidStageStatistics statistics_;
+
+    std::vector<ParticlePair> network_pairs_; // the pairs the network was built from
+    std::vector<Vec2> network_position_;      // the positions it was built at
+    std::vector<ParticlePair> pairs_;         // this step's adjoining pairs
+    std::vector<ChannelSource> sources_;
+    std::vector<std::int32_t> corner_domain_; // the domain of each corner of network_
+    std::vector<int> node_a_, node_b_;
+    std::vector<double> normal_force_, opening_, radius_i_, radius_j_;
+    std::vector<double> aperture_, conductance_;
+    std::vector<double> domain_volume_scratch_;
+    std::vector<Vec2> fluid_force_;
+    std::vector<double> fluid_moment_;
+    std::array<double, 4> side_inflow_rate_{};
+    double last_dt_ = 0.0;
+};
+
+} // namespace hfdem
