@@ -89,6 +89,34 @@ Diagnosis interaction_diagnosis(const Simulation& sim, const char* kind, std::si
     return d;
 }
 
+// The fluid inventory: a non-finite pressure or volume, or a domain whose apparent
+// volume is not positive (its particles crossed a channel).
+std::optional<Diagnosis> fluid_diagnosis(const Simulation& sim) {
+    const FluidCoupling& fluid = sim.fluid();
+    if (!fluid.enabled())
+        return std::nullopt;
+    const DomainInventory& inv = fluid.inventory();
+    for (std::size_t d = 0; d < inv.size(); ++d) {
+        const bool finite_state = std::isfinite(inv.pressure[d]) &&
+                                  std::isfinite(inv.fluid_volume[d]) &&
+                                  std::isfinite(inv.solid_volume[d]);
+        if (finite_state && inv.apparent_volume[d] > 0.0 && inv.fluid_volume[d] >= 0.0)
+            continue;
+        Diagnosis diagnosis;
+        diagnosis.what =
+            finite_state ? "fluid domain with a non-positive volume" : "non-finite fluid state";
+        diagnosis.where = fmt::format(
+            "domain {} (pressure {} Pa, fluid volume {} m^3, apparent volume {} m^3), step {}", d,
+            inv.pressure[d], inv.fluid_volume[d], inv.apparent_volume[d], sim.step_count());
+        diagnosis.likely_cause =
+            "the particles around it moved through each other: " + time_step_cause(sim) +
+            "; or, with fluid.scheme = \"explicit\", a step above the explicit bound V_r / "
+            "(K_f sum C) (use \"implicit\")";
+        return diagnosis;
+    }
+    return std::nullopt;
+}
+
 } // namespace
 
 std::string Diagnosis::message() const {
@@ -222,6 +250,9 @@ std::optional<Diagnosis> check_numerical_health(const Simulation& sim, const Hea
         d.likely_cause = time_step_cause(sim);
         return d;
     }
+
+    if (auto fluid = fluid_diagnosis(sim))
+        return fluid;
 
     const double dt = sim.time_step();
     if (energy > limits.max_kinetic_energy) {

@@ -25,7 +25,8 @@ struct Diagnosis {
 };
 
 // Checks the state of `simulation`: NaN/Inf in any particle field or bond force,
-// runaway kinetic energy, particles outside the active walls. Returns the first
+// runaway kinetic energy, particles outside the active walls, and (fluid on) a
+// non-finite or non-positive domain inventory. Returns the first
 // problem found, or nothing when the state is healthy. O(particles + interactions),
 // allocation-free when healthy.
 std::optional<Diagnosis> check_numerical_health(const Simulation& simulation,

@@ -150,3 +150,22 @@ TEST(NumericalGuard, CauseComparesTheTimeStepWithTheStableStep) {
     EXPECT_TRUE(contains(d->likely_cause, "(4 x too large)")) << d->likely_cause;
     EXPECT_TRUE(contains(d->likely_cause, "time.time_step_s")) << d->likely_cause;
 }
+
+TEST(NumericalGuard, NamesANonFiniteFluidDomain) {
+    // The 3 x 3 square has four square domains; the fluid is switched on and one
+    // domain's pressure is then corrupted through a state round trip.
+    auto sim = square_cluster();
+    FluidParameters fluid;
+    fluid.separation_limit = 0.25 * radius;
+    sim->enable_fluid(fluid, {}, 6.0 * radius, 6.0 * radius);
+    ASSERT_EQ(sim->fluid().network().domain_count(), 4);
+    sim->run(10);
+    EXPECT_FALSE(check_numerical_health(*sim, platen_health_limits(*sim)));
+    SimulationState state = sim->state();
+    state.fluid.inventory.pressure[2] = not_a_number;
+    sim->restore(state, &fluid);
+    const auto diagnosis = check_numerical_health(*sim, platen_health_limits(*sim));
+    ASSERT_TRUE(diagnosis);
+    EXPECT_EQ(diagnosis->what, "non-finite fluid state");
+    EXPECT_TRUE(contains(diagnosis->where, "domain 2")) << diagnosis->where;
+}
