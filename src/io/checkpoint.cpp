@@ -8,23 +8,77 @@
 #include <fstream>
 #include <iterator>
 #include <type_traits>
+#include <utility>
 #include <variant>
+#include <vector>
 
 namespace hfdem {
 
+namespace {
+
+// The number of fields of an aggregate: the most initialisers T{...} accepts.
+struct AnyField {
+    template <class T> operator T() const; // never called: only for overload resolution
+};
+template <class T, std::size_t... I> constexpr bool brace_initialisable(std::index_sequence<I...>) {
+    return requires {
+        T{(void(I), AnyField{})...};
+    };
+}
+template <class T, std::size_t N = 0> constexpr std::size_t field_count() {
+    static_assert(std::is_aggregate_v<T>);
+    if constexpr (brace_initialisable<T>(std::make_index_sequence<N + 1>{}))
+        return field_count<T, N + 1>();
+    else
+        return N;
+}
+
+} // namespace
+
 // The codec below writes each record field by field. A new field in one of these
-// records must be added to it (and the format version raised): these sizes catch a
-// record that grew without the codec.
-static_assert(sizeof(Vec2) == 16);
-static_assert(sizeof(Bond) == 96, "Bond changed: update the checkpoint codec and version");
-static_assert(sizeof(Contact) == 64, "Contact changed: update the checkpoint codec and version");
-static_assert(sizeof(WallContact) == 56,
+// records must be added to it (and the format version raised): these field counts
+// catch a record that grew without the codec (even by a bool that fits in padding,
+// which sizeof misses), the sizes one whose field changed type.
+static_assert(field_count<Vec2>() == 2 && sizeof(Vec2) == 16,
+              "Vec2 changed: update the checkpoint codec and version");
+static_assert(field_count<Particles>() == 9,
+              "Particles changed: update the checkpoint codec and version");
+static_assert(field_count<Wall>() == 8 && sizeof(Wall) == 56,
+              "Wall changed: update the checkpoint codec and version");
+static_assert(field_count<Walls>() == 1, "Walls changed: update the checkpoint codec and version");
+static_assert(field_count<Bond>() == 14 && sizeof(Bond) == 96,
+              "Bond changed: update the checkpoint codec and version");
+static_assert(field_count<Contact>() == 10 && sizeof(Contact) == 72,
+              "Contact changed: update the checkpoint codec and version");
+static_assert(field_count<WallContact>() == 8 && sizeof(WallContact) == 56,
               "WallContact changed: update the checkpoint codec and version");
-static_assert(sizeof(Wall) == 56, "Wall changed: update the checkpoint codec and version");
-static_assert(sizeof(Crack) == 104, "Crack changed: update the checkpoint codec and version");
-static_assert(sizeof(PairForce) == 32, "PairForce changed: update the checkpoint codec");
-static_assert(sizeof(PlatenSample) == 80,
+static_assert(field_count<Crack>() == 14 && sizeof(Crack) == 104,
+              "Crack changed: update the checkpoint codec and version");
+static_assert(field_count<PairForce>() == 3 && sizeof(PairForce) == 32,
+              "PairForce changed: update the checkpoint codec and version");
+static_assert(field_count<SimulationState>() == 18,
+              "SimulationState changed: update the checkpoint codec and version");
+static_assert(field_count<FluidState>() == 12,
+              "FluidState changed: update the checkpoint codec and version");
+static_assert(field_count<DomainInventory>() == 10,
+              "DomainInventory changed: update the checkpoint codec and version");
+static_assert(field_count<InventoryCounters>() == 5 && sizeof(InventoryCounters) == 40,
+              "InventoryCounters changed: update the checkpoint codec and version");
+static_assert(field_count<FluidBalance>() == 3 && sizeof(FluidBalance) == 88,
+              "FluidBalance changed: update the checkpoint codec and version");
+static_assert(field_count<CompensatedSum>() == 2 && sizeof(CompensatedSum) == 16,
+              "CompensatedSum changed: update the checkpoint codec and version");
+static_assert(field_count<PlatenSample>() == 10 && sizeof(PlatenSample) == 80,
               "PlatenSample changed: update the checkpoint codec and version");
+static_assert(field_count<PlatenRecorder>() == 12,
+              "PlatenRecorder changed: update the checkpoint codec and version");
+static_assert(std::is_same_v<ParticlePair, std::pair<std::int32_t, std::int32_t>>,
+              "ParticlePair changed: update the checkpoint codec and version");
+static_assert(
+    std::is_same_v<std::underlying_type_t<DomainKind>, std::uint8_t> &&
+        std::is_same_v<decltype(DomainInventory::hit_floor), std::vector<std::uint8_t>> &&
+        std::is_same_v<decltype(DomainInventory::saturated_dry), std::vector<std::uint8_t>>,
+    "DomainInventory changed: update the checkpoint codec and version");
 
 std::uint64_t fnv1a64(std::string_view bytes) {
     std::uint64_t hash = 14695981039346656037ull;
@@ -243,6 +297,7 @@ void put(Writer& w, const Bond& b) {
           b.shear_damping, b.rest_distance, b.width, b.shear_force, b.moment, b.normal_force})
         w.f64(v);
     w.boolean(b.intact);
+    w.boolean(b.adjoining);
 }
 Bond get_bond(Reader& r) {
     Bond b;
@@ -253,6 +308,7 @@ Bond get_bond(Reader& r) {
           &b.shear_damping, &b.rest_distance, &b.width, &b.shear_force, &b.moment, &b.normal_force})
         *v = r.f64();
     b.intact = r.boolean();
+    b.adjoining = r.boolean();
     return b;
 }
 
@@ -262,6 +318,7 @@ void put(Writer& w, const Contact& c) {
     for (double v : {c.normal_stiffness, c.shear_stiffness, c.normal_damping, c.shear_damping,
                      c.width, c.shear_force, c.normal_force})
         w.f64(v);
+    w.boolean(c.adjoining);
 }
 Contact get_contact(Reader& r) {
     Contact c;
@@ -270,6 +327,7 @@ Contact get_contact(Reader& r) {
     for (double* v : {&c.normal_stiffness, &c.shear_stiffness, &c.normal_damping, &c.shear_damping,
                       &c.width, &c.shear_force, &c.normal_force})
         *v = r.f64();
+    c.adjoining = r.boolean();
     return c;
 }
 
@@ -325,6 +383,134 @@ Crack get_crack(Reader& r) {
     return c;
 }
 
+void put(Writer& w, const CompensatedSum& s) {
+    w.f64(s.sum);
+    w.f64(s.compensation);
+}
+CompensatedSum get_compensated_sum(Reader& r) {
+    CompensatedSum s;
+    s.sum = r.f64();
+    s.compensation = r.f64();
+    return s;
+}
+
+// The domain arrays each carry their own count (checked equal by check_fluid).
+void put(Writer& w, const DomainInventory& inv) {
+    for (const auto* field : {&inv.fluid_volume, &inv.solid_volume, &inv.apparent_volume,
+                              &inv.floor_volume, &inv.pressure})
+        w.list(*field, [&](double v) { w.f64(v); });
+    w.list(inv.kind, [&](DomainKind k) { w.u8(static_cast<std::uint8_t>(k)); });
+    for (const auto* flags : {&inv.hit_floor, &inv.saturated_dry})
+        w.list(*flags, [&](std::uint8_t f) { w.u8(f); });
+    w.f64(inv.bulk_modulus);
+    w.i64(inv.counters.floor_hits);
+    w.i64(inv.counters.floor_domains);
+    w.i64(inv.counters.saturated_without_inflow);
+    w.f64(inv.counters.capacity_change);
+    w.f64(inv.counters.floor_capacity);
+}
+DomainInventory get_inventory(Reader& r) {
+    DomainInventory inv;
+    for (auto* field : {&inv.fluid_volume, &inv.solid_volume, &inv.apparent_volume,
+                        &inv.floor_volume, &inv.pressure})
+        r.list(*field, 8, "fluid domain count", [&] { return r.f64(); });
+    r.list(inv.kind, 1, "fluid domain count",
+           [&] { return r.enumeration<DomainKind>(2, "fluid domain kind"); });
+    // 0 or 1 (DomainInventory: "1 once ..."): read as flags, so anything else is refused.
+    for (auto* flags : {&inv.hit_floor, &inv.saturated_dry})
+        r.list(*flags, 1, "fluid domain count",
+               [&] { return static_cast<std::uint8_t>(r.boolean() ? 1 : 0); });
+    inv.bulk_modulus = r.f64();
+    inv.counters.floor_hits = r.i64();
+    inv.counters.floor_domains = r.i64();
+    inv.counters.saturated_without_inflow = r.i64();
+    inv.counters.capacity_change = r.f64();
+    inv.counters.floor_capacity = r.f64();
+    return inv;
+}
+
+void put(Writer& w, const FluidBalance& b) {
+    put(w, b.injected);
+    for (const CompensatedSum& side : b.outflow)
+        put(w, side);
+    w.f64(b.stored_at_start);
+}
+FluidBalance get_balance(Reader& r) {
+    FluidBalance b;
+    b.injected = get_compensated_sum(r);
+    for (CompensatedSum& side : b.outflow)
+        side = get_compensated_sum(r);
+    b.stored_at_start = r.f64();
+    return b;
+}
+
+void put(Writer& w, const FluidState& f) {
+    w.boolean(f.enabled);
+    w.list(f.network_pairs, [&](const ParticlePair& pair) {
+        w.i32(pair.first);
+        w.i32(pair.second);
+    });
+    w.list(f.network_position, [&](Vec2 v) { w.vec2(v); });
+    w.list(f.borehole_ring, [&](std::int32_t id) { w.i32(id); });
+    w.f64(f.width);
+    w.f64(f.height);
+    put(w, f.inventory);
+    put(w, f.balance);
+    w.f64(f.injection_rate);
+    w.f64(f.time);
+    w.i64(f.topology_changes);
+    w.i64(f.steps);
+}
+FluidState get_fluid_state(Reader& r) {
+    FluidState f;
+    f.enabled = r.boolean();
+    r.list(f.network_pairs, 8, "fluid network pair count", [&] {
+        const std::int32_t i = r.i32();
+        return ParticlePair{i, r.i32()};
+    });
+    r.list(f.network_position, 16, "fluid network position count", [&] { return r.vec2(); });
+    r.list(f.borehole_ring, 4, "borehole ring size", [&] { return r.i32(); });
+    f.width = r.f64();
+    f.height = r.f64();
+    f.inventory = get_inventory(r);
+    f.balance = get_balance(r);
+    f.injection_rate = r.f64();
+    f.time = r.f64();
+    f.topology_changes = r.i64();
+    f.steps = r.i64();
+    return f;
+}
+
+// What the codec cannot see as malformed but the fluid stage relies on: parallel
+// domain arrays, and particle ids that exist (the network is rebuilt from them).
+void check_fluid(const FluidState& f, std::size_t particles) {
+    const DomainInventory& inv = f.inventory;
+    const std::size_t domains = inv.fluid_volume.size();
+    for (const std::size_t size :
+         {inv.solid_volume.size(), inv.apparent_volume.size(), inv.floor_volume.size(),
+          inv.pressure.size(), inv.kind.size(), inv.hit_floor.size(), inv.saturated_dry.size()})
+        if (size != domains)
+            throw Malformed{fmt::format("the fluid inventory's arrays differ in length ({} "
+                                        "fluid volumes, but an array of {})",
+                                        domains, size)};
+    if (!f.enabled)
+        return;
+    if (f.network_position.size() != particles)
+        throw Malformed{fmt::format("the fluid network was built at {} positions, but there are "
+                                    "{} particles",
+                                    f.network_position.size(), particles)};
+    const auto check_id = [&](std::int32_t id, const char* what, std::size_t k) {
+        if (id < 0 || static_cast<std::size_t>(id) >= particles)
+            throw Malformed{fmt::format("{} {} names particle {} of {}", what, k, id, particles)};
+    };
+    for (std::size_t k = 0; k < f.network_pairs.size(); ++k) {
+        check_id(f.network_pairs[k].first, "fluid network pair", k);
+        check_id(f.network_pairs[k].second, "fluid network pair", k);
+    }
+    for (std::size_t k = 0; k < f.borehole_ring.size(); ++k)
+        check_id(f.borehole_ring[k], "borehole ring entry", k);
+}
+
 void put(Writer& w, const SimulationState& s) {
     w.f64(s.time_step);
     w.f64(s.stable_time_step_estimate);
@@ -342,6 +528,7 @@ void put(Writer& w, const SimulationState& s) {
         w.list(*forces, [&](const PairForce& f) { put(w, f); });
     w.list(s.position_at_rebuild, [&](Vec2 v) { w.vec2(v); });
     w.list(s.wall_position_at_rebuild, [&](double v) { w.f64(v); });
+    put(w, s.fluid);
 }
 SimulationState get_simulation_state(Reader& r) {
     SimulationState s;
@@ -353,14 +540,15 @@ SimulationState get_simulation_state(Reader& r) {
     s.neighbours_stale = r.boolean();
     s.particles = get_particles(r);
     s.walls = get_walls(r);
-    r.list(s.bonds, 89, "bond count", [&] { return get_bond(r); });
-    r.list(s.contacts, 64, "contact count", [&] { return get_contact(r); });
+    r.list(s.bonds, 90, "bond count", [&] { return get_bond(r); });
+    r.list(s.contacts, 65, "contact count", [&] { return get_contact(r); });
     r.list(s.wall_contacts, 53, "wall-contact count", [&] { return get_wall_contact(r); });
     r.list(s.cracks, 102, "crack count", [&] { return get_crack(r); });
     for (auto* forces : {&s.bond_forces, &s.contact_forces, &s.wall_contact_forces})
         r.list(*forces, 32, "interaction-force count", [&] { return get_pair_force(r); });
     r.list(s.position_at_rebuild, 16, "rebuild-position count", [&] { return r.vec2(); });
     r.list(s.wall_position_at_rebuild, 8, "rebuild wall-position count", [&] { return r.f64(); });
+    s.fluid = get_fluid_state(r);
     return s;
 }
 
@@ -476,8 +664,13 @@ Checkpoint decode_checkpoint(std::string_view bytes, std::uint64_t expected_fing
                                  bytes.size(), minimum));
     const std::uint32_t version = read_u32(bytes, 8);
     if (version != checkpoint_format_version)
-        throw refuse(fmt::format("format version {}, but this hfdem reads version {}", version,
-                                 checkpoint_format_version));
+        throw refuse(fmt::format(
+            "format version {}, but this hfdem reads version {}: {}", version,
+            checkpoint_format_version,
+            version < checkpoint_format_version
+                ? "it was written by an older hfdem, whose state this one cannot resume (start "
+                  "the run again with --overwrite, or finish it with the hfdem that began it)"
+                : "it was written by a newer hfdem"));
     const std::uint64_t payload_size = read_u64(bytes, 24);
     const std::uint64_t available = bytes.size() - minimum;
     if (payload_size > available)
@@ -511,6 +704,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, std::uint64_t expected_fing
         checkpoint.recorder = get_recorder(r);
         if (r.remaining() != 0)
             throw Malformed{fmt::format("{} bytes of the payload are left over", r.remaining())};
+        check_fluid(checkpoint.simulation.fluid, checkpoint.simulation.particles.size());
         check_recorder(checkpoint.recorder, checkpoint.simulation.particles.size());
     } catch (const Malformed& m) {
         throw refuse("malformed payload: " + m.what);

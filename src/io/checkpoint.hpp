@@ -9,7 +9,8 @@
 //       12     4  reserved, 0
 //       16     8  fingerprint of the case's physics (case_fingerprint)
 //       24     8  payload size P in bytes
-//       32     P  payload: hfdem version, SimulationState, scenario recorder
+//       32     P  payload: hfdem version, SimulationState (fluid included), scenario
+//                 recorder
 //   32 + P     8  FNV-1a 64 of bytes [0, 32 + P)
 //
 // All numbers are little-endian; doubles are stored as their IEEE-754 bits, so a
@@ -28,7 +29,9 @@
 namespace hfdem {
 
 inline constexpr std::string_view checkpoint_magic = "HFDEMCKP";
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+// 2: the fluid stage (FluidState) and the records' adjoining flags. A file of another
+// version is refused; there is no conversion.
+inline constexpr std::uint32_t checkpoint_format_version = 2;
 inline constexpr std::size_t checkpoint_header_size = 32;
 inline constexpr std::size_t checkpoint_checksum_size = 8;
 // The name of the checkpoint in an output directory; only the latest is kept.

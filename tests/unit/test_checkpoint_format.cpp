@@ -89,6 +89,59 @@ std::uint64_t bits(double v) {
     return std::bit_cast<std::uint64_t>(v);
 }
 
+// A fluid state in which every field differs from its default, with values a text
+// format would lose; `particles` sizes the network positions (and bounds the ids).
+FluidState unusual_fluid_state(const Particles& particles) {
+    FluidState f;
+    f.enabled = true;
+    f.network_pairs = {{0, 1}, {1, 2}, {3, 4}, {6, 5}};
+    f.network_position = particles.position;
+    f.network_position[1].x = -0.0;
+    f.network_position[2].y = std::numeric_limits<double>::quiet_NaN();
+    f.borehole_ring = {6, 5, 4};
+    f.width = 6.2e-3;
+    f.height = 4.0e-3;
+    DomainInventory& inv = f.inventory;
+    inv.fluid_volume = {1e-9, -0.0, std::numeric_limits<double>::quiet_NaN()};
+    inv.solid_volume = {2e-9, 0x1.23456789abcdfp-1000, 3e-9};
+    inv.apparent_volume = {3e-9, 4e-9, std::numeric_limits<double>::infinity()};
+    inv.floor_volume = {1e-12, std::numeric_limits<double>::denorm_min(), 2e-12};
+    inv.pressure = {1.5e6, 0.0, -0.0};
+    inv.kind = {DomainKind::rock, DomainKind::cavity, DomainKind::rock};
+    inv.hit_floor = {1, 0, 1};
+    inv.saturated_dry = {0, 1, 1};
+    inv.bulk_modulus = 2.2e9;
+    inv.counters.floor_hits = 3;
+    inv.counters.floor_domains = 2;
+    inv.counters.saturated_without_inflow = -1;
+    inv.counters.capacity_change = -1.0 / 3.0 * 1e-12;
+    inv.counters.floor_capacity = 2.5e-13;
+    f.balance.injected = {1e-6, 1e-22};
+    for (std::size_t side = 0; side < 4; ++side)
+        f.balance.outflow[side] = {static_cast<double>(side + 1) * 1e-7,
+                                   -static_cast<double>(side + 1) * 1e-23};
+    f.balance.stored_at_start = 3e-9;
+    f.injection_rate = 1e-5;
+    f.time = 2.5e-4;
+    f.topology_changes = 4;
+    f.steps = 40;
+    return f;
+}
+
+// The checkpoint with its checksum made right again after `bytes` were edited.
+std::string resealed(std::string bytes) {
+    const std::size_t checked = bytes.size() - checkpoint_checksum_size;
+    const std::uint64_t sum = fnv1a64(std::string_view(bytes).substr(0, checked));
+    for (std::size_t b = 0; b < 8; ++b)
+        bytes[checked + b] = static_cast<char>((sum >> (8 * b)) & 0xff);
+    return bytes;
+}
+
+void put_u64(std::string& bytes, std::size_t at, std::uint64_t v) {
+    for (std::size_t b = 0; b < 8; ++b)
+        bytes[at + b] = static_cast<char>((v >> (8 * b)) & 0xff);
+}
+
 } // namespace
 
 TEST(Fnv1a64, MatchesThePublishedTestVectors) {
@@ -206,6 +259,138 @@ bool sampled(std::size_t k, std::size_t size) {
     return k < checkpoint_header_size || k + checkpoint_checksum_size >= size || k % 5 == 0;
 }
 
+TEST(CheckpointFormat, FluidStateRoundTripIsExact) {
+    Simulation sim = small_simulation();
+    sim.run(40);
+    Checkpoint original = checkpoint_of(sim);
+    SimulationState& s = original.simulation;
+    ASSERT_GE(s.bonds.size(), 2u);
+    ASSERT_FALSE(s.contacts.empty());
+    for (std::size_t k = 0; k < s.bonds.size(); ++k)
+        s.bonds[k].adjoining = k % 2 == 0;
+    s.contacts[0].adjoining = true;
+    s.fluid = unusual_fluid_state(s.particles);
+
+    const std::string bytes = encode_checkpoint(original);
+    const Checkpoint back = decode_checkpoint(bytes, original.case_fingerprint, file);
+    EXPECT_EQ(encode_checkpoint(back), bytes);
+
+    for (std::size_t k = 0; k < s.bonds.size(); ++k)
+        EXPECT_EQ(back.simulation.bonds[k].adjoining, k % 2 == 0) << k;
+    EXPECT_TRUE(back.simulation.contacts[0].adjoining);
+    const FluidState& a = s.fluid;
+    const FluidState& b = back.simulation.fluid;
+    EXPECT_TRUE(b.enabled);
+    EXPECT_EQ(b.network_pairs, a.network_pairs);
+    ASSERT_EQ(b.network_position.size(), a.network_position.size());
+    for (std::size_t k = 0; k < a.network_position.size(); ++k) {
+        EXPECT_EQ(bits(b.network_position[k].x), bits(a.network_position[k].x)) << k;
+        EXPECT_EQ(bits(b.network_position[k].y), bits(a.network_position[k].y)) << k;
+    }
+    EXPECT_TRUE(std::signbit(b.network_position[1].x));
+    EXPECT_TRUE(std::isnan(b.network_position[2].y));
+    EXPECT_EQ(b.borehole_ring, a.borehole_ring);
+    EXPECT_EQ(bits(b.width), bits(a.width));
+    EXPECT_EQ(bits(b.height), bits(a.height));
+
+    const DomainInventory& ia = a.inventory;
+    const DomainInventory& ib = b.inventory;
+    for (const auto field : {&DomainInventory::fluid_volume, &DomainInventory::solid_volume,
+                             &DomainInventory::apparent_volume, &DomainInventory::floor_volume,
+                             &DomainInventory::pressure}) {
+        ASSERT_EQ((ib.*field).size(), 3u);
+        for (std::size_t d = 0; d < 3; ++d)
+            EXPECT_EQ(bits((ib.*field)[d]), bits((ia.*field)[d])) << d;
+    }
+    EXPECT_TRUE(std::signbit(ib.fluid_volume[1]));
+    EXPECT_TRUE(std::isnan(ib.fluid_volume[2]));
+    EXPECT_TRUE(std::signbit(ib.pressure[2]));
+    EXPECT_EQ(ib.floor_volume[1], std::numeric_limits<double>::denorm_min());
+    EXPECT_EQ(ib.kind, ia.kind);
+    EXPECT_EQ(ib.hit_floor, ia.hit_floor);
+    EXPECT_EQ(ib.saturated_dry, ia.saturated_dry);
+    EXPECT_EQ(bits(ib.bulk_modulus), bits(2.2e9));
+    EXPECT_EQ(ib.counters.floor_hits, 3);
+    EXPECT_EQ(ib.counters.floor_domains, 2);
+    EXPECT_EQ(ib.counters.saturated_without_inflow, -1);
+    EXPECT_EQ(bits(ib.counters.capacity_change), bits(ia.counters.capacity_change));
+    EXPECT_EQ(bits(ib.counters.floor_capacity), bits(ia.counters.floor_capacity));
+
+    EXPECT_EQ(bits(b.balance.injected.sum), bits(1e-6));
+    EXPECT_EQ(bits(b.balance.injected.compensation), bits(1e-22));
+    for (std::size_t side = 0; side < 4; ++side) {
+        EXPECT_EQ(bits(b.balance.outflow[side].sum), bits(a.balance.outflow[side].sum)) << side;
+        EXPECT_EQ(bits(b.balance.outflow[side].compensation),
+                  bits(a.balance.outflow[side].compensation))
+            << side;
+    }
+    EXPECT_EQ(bits(b.balance.stored_at_start), bits(3e-9));
+    EXPECT_EQ(bits(b.injection_rate), bits(1e-5));
+    EXPECT_EQ(bits(b.time), bits(2.5e-4));
+    EXPECT_EQ(b.topology_changes, 4);
+    EXPECT_EQ(b.steps, 40);
+}
+
+TEST(CheckpointFormat, MalformedFluidStatesAreRefusedWithTheirReason) {
+    Simulation sim = small_simulation();
+    sim.run(40);
+    const Checkpoint base = [&] {
+        Checkpoint c = checkpoint_of(sim);
+        c.simulation.fluid = unusual_fluid_state(c.simulation.particles);
+        return c;
+    }();
+    ASSERT_EQ(refusal(encode_checkpoint(base)), "");
+    const auto refused = [&](const auto& edit, const std::string& fragment) {
+        Checkpoint c = base;
+        edit(c.simulation.fluid);
+        const std::string message = refusal(encode_checkpoint(c));
+        EXPECT_NE(message.find("malformed payload: " + fragment), std::string::npos) << message;
+    };
+    refused([](FluidState& f) { f.inventory.kind[1] = static_cast<DomainKind>(5); },
+            "fluid domain kind 5 is out of range");
+    refused([](FluidState& f) { f.inventory.saturated_dry[2] = 2; }, "a flag holds 2");
+    refused([](FluidState& f) { f.inventory.pressure.pop_back(); },
+            "the fluid inventory's arrays differ in length (3 fluid volumes, but an array of 2)");
+    refused([](FluidState& f) { f.inventory.hit_floor.push_back(0); },
+            "the fluid inventory's arrays differ in length (3 fluid volumes, but an array of 4)");
+    refused([](FluidState& f) { f.network_pairs[2].second = 99; },
+            "fluid network pair 2 names particle 99 of 7");
+    refused([](FluidState& f) { f.borehole_ring[0] = -1; },
+            "borehole ring entry 0 names particle -1 of 7");
+    refused([](FluidState& f) { f.network_position.pop_back(); },
+            "the fluid network was built at 6 positions, but there are 7 particles");
+
+    // A count too large for what is left is refused before anything is allocated. The
+    // fluid follows the last rebuild position of the walls: find it by a marker.
+    Checkpoint marked = base;
+    ASSERT_FALSE(marked.simulation.wall_position_at_rebuild.empty());
+    const double marker = 0x1.5eedf00dcafep-3;
+    marked.simulation.wall_position_at_rebuild.back() = marker;
+    const std::string bytes = encode_checkpoint(marked);
+    std::string pattern(8, '\0');
+    put_u64(pattern, 0, bits(marker));
+    const std::size_t at = bytes.find(pattern);
+    ASSERT_NE(at, std::string::npos);
+    ASSERT_EQ(bytes.find(pattern, at + 1), std::string::npos);
+    const FluidState& f = marked.simulation.fluid;
+    const std::size_t pairs_at = at + 8 + 1; // after the marker and `enabled`
+    const std::size_t volumes_at = pairs_at + 8 + 8 * f.network_pairs.size() + 8 +
+                                   16 * f.network_position.size() + 8 + 4 * f.borehole_ring.size() +
+                                   16;
+    const std::uint64_t huge = std::uint64_t{1} << 62;
+    for (const auto& [offset, what] :
+         {std::pair<std::size_t, std::string>{pairs_at, "fluid network pair"},
+          {volumes_at, "fluid domain"}}) {
+        std::string damaged = bytes;
+        put_u64(damaged, offset, huge);
+        const std::string message = refusal(resealed(damaged));
+        EXPECT_NE(message.find("malformed payload: " + what + " count " + std::to_string(huge) +
+                               " cannot fit in the"),
+                  std::string::npos)
+            << message;
+    }
+}
+
 TEST(CheckpointFormat, FlippedBytesAnywhereAreRefused) {
     Simulation sim = small_simulation();
     sim.run(5);
@@ -247,11 +432,22 @@ TEST(CheckpointFormat, NamesTheReasonOfEachRefusal) {
     EXPECT_NE(refusal(bytes, 42).find("written for another case"), std::string::npos);
 
     // Another format version: refused for the version, before the checksum is looked at.
+    const std::string reads = "but this hfdem reads version " +
+                              std::to_string(checkpoint_format_version) + ": it was written by ";
     std::string newer = bytes;
     newer[8] = static_cast<char>(checkpoint_format_version + 1);
-    EXPECT_NE(refusal(newer).find("format version 2, but this hfdem reads version 1"),
+    EXPECT_NE(refusal(newer).find("format version " +
+                                  std::to_string(checkpoint_format_version + 1) + ", " + reads +
+                                  "a newer hfdem"),
               std::string::npos)
         << refusal(newer);
+    // Version 1 (before the fluid): its state lacks the fluid, so it cannot be resumed.
+    std::string older = bytes;
+    older[8] = 1;
+    EXPECT_NE(refusal(older).find("format version 1, " + reads +
+                                  "an older hfdem, whose state this one cannot resume"),
+              std::string::npos)
+        << refusal(older);
 
     // A payload that passes the checksum but breaks the format: a wall control of 7.
     Checkpoint odd = checkpoint_of(sim);

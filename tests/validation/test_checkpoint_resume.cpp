@@ -6,8 +6,12 @@
 #include "io/checkpoint.hpp"
 #include "io/output_directory.hpp"
 #include "scenarios/platen_test.hpp"
+#include "scenarios/specimen_setup.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fcntl.h>
@@ -298,6 +302,12 @@ TEST(CheckpointRefusal, OtherFormatVersionIsRefused) {
     other[8] = static_cast<char>(other[8] + 1);
     write(run.out / checkpoint_file_name, other);
     expect_refused(run.resume(), run.out / checkpoint_file_name, "format version");
+    // A checkpoint of format 1 (before the fluid stage) cannot be resumed.
+    other[8] = 1;
+    write(run.out / checkpoint_file_name, other);
+    expect_refused(run.resume(), run.out / checkpoint_file_name,
+                   "format version 1, but this hfdem reads version 2: it was written by an older "
+                   "hfdem, whose state this one cannot resume");
 }
 
 TEST(CheckpointRefusal, CheckpointOfAnotherCaseIsRefused) {
@@ -339,4 +349,160 @@ TEST(Determinism, OneAndTwoThreadsAndTwoRunsGiveIdenticalFiles) {
     ASSERT_EQ(run_hfdem(run_args(c.case_file, c.dir / "again") + " --threads 1").exit_code, 0);
     expect_same_results(c.dir / "one", c.dir / "two", c.config, true);
     expect_same_results(c.dir / "one", c.dir / "again", c.config);
+}
+
+namespace {
+
+// A 12 x 12 mm bonded specimen (r 0.5-1.0 mm, about 60 particles) between platens,
+// with a 4 mm borehole when asked for.
+CaseConfig fluid_specimen_case(double borehole_diameter) {
+    CaseConfig config;
+    config.packing.shape.width = 12e-3;
+    config.packing.shape.height = 12e-3;
+    config.packing.shape.borehole_diameter = borehole_diameter;
+    config.packing.radius_min = 0.5e-3;
+    config.packing.radius_max = 1.0e-3;
+    config.packing.seed = 3;
+    config.time.density_scaling = 100.0;
+    config.numerics.parallel_min_items = 1; // loops split even on this small system
+    return config;
+}
+
+// Left at 1 MPa, right drained, top and bottom sealed; g_s = r_min / 2 (the skin).
+FluidParameters fluid_case_parameters(const CaseConfig& config) {
+    FluidParameters params;
+    params.separation_limit = 0.5 * config.packing.radius_min;
+    params.boundaries[static_cast<std::size_t>(WallSide::left)] = {
+        FluidBoundaryKind::fixed_pressure, 1.0e6};
+    params.boundaries[static_cast<std::size_t>(WallSide::right)] = {
+        FluidBoundaryKind::fixed_pressure, 0.0};
+    return params;
+}
+
+// The top platen is driven down fast (an impact more than a quasi-static test: only
+// determinism is looked at here), so that pairs come into contact and the flow network
+// changes.
+std::unique_ptr<Simulation> fluid_specimen(const CaseConfig& config, double platen_speed) {
+    std::unique_ptr<Simulation> sim =
+        std::move(build_specimen(config, {false, false, true, true}).simulation);
+    sim->walls()[WallSide::top].control = WallControl::velocity;
+    sim->walls()[WallSide::top].inward_velocity = platen_speed;
+    return sim;
+}
+
+std::vector<std::int32_t> ring_of(const CaseConfig& config) {
+    const Packing packing = pack_specimen(config.packing);
+    std::vector<std::int32_t> ring;
+    for (std::size_t k = 0; k < packing.roles.size(); ++k)
+        if (packing.roles[k] == PackingRole::borehole_ring)
+            ring.push_back(static_cast<std::int32_t>(k));
+    return ring;
+}
+
+std::uint64_t bits(double v) {
+    return std::bit_cast<std::uint64_t>(v);
+}
+
+Checkpoint fluid_checkpoint(const Simulation& sim) {
+    Checkpoint c;
+    c.case_fingerprint = 7;
+    c.hfdem_version = "test";
+    c.simulation = sim.state();
+    return c;
+}
+
+// Runs `before` steps with the fluid on (every domain saturated at the start when
+// asked, so that pressures build up from the left boundary at once), checkpoints
+// through the codec, restores into a freshly built specimen and runs `after` more
+// steps on both: every bit the same.
+void expect_fluid_resume_bit_identical(double borehole_diameter, bool saturated, double speed,
+                                       std::int64_t before, std::int64_t after) {
+    const CaseConfig config = fluid_specimen_case(borehole_diameter);
+    const FluidParameters params = fluid_case_parameters(config);
+    const std::vector<std::int32_t> ring = ring_of(config);
+    ASSERT_EQ(ring.empty(), borehole_diameter == 0.0);
+    const double width = config.packing.shape.width, height = config.packing.shape.height;
+
+    const std::unique_ptr<Simulation> original = fluid_specimen(config, speed);
+    original->enable_fluid(params, ring, width, height);
+    if (saturated)
+        original->fluid().saturate_all();
+    if (!ring.empty()) {
+        // About 1e-3 of the hole's volume over the run: a pressure of the order of a
+        // MPa in the cavity (K_f = 2 GPa), if none leaked.
+        const double hole =
+            0.25 * std::acos(-1.0) * borehole_diameter * borehole_diameter * config.rock.thickness;
+        original->fluid().set_injection_rate(
+            1e-3 * hole / (static_cast<double>(before + after) * original->time_step()));
+    }
+    original->run(before);
+
+    const Checkpoint saved = fluid_checkpoint(*original);
+    ASSERT_TRUE(saved.simulation.fluid.enabled);
+    const Checkpoint decoded = decode_checkpoint(encode_checkpoint(saved), 7, "fluid.bin");
+    const std::unique_ptr<Simulation> restored = fluid_specimen(config, speed);
+    restored->restore(decoded.simulation, &params);
+    EXPECT_TRUE(encode_checkpoint(fluid_checkpoint(*restored)) == encode_checkpoint(saved))
+        << "the restored state differs from the saved one";
+
+    original->run(after);
+    restored->run(after);
+    const SimulationState a = original->state();
+    const SimulationState b = restored->state();
+    ASSERT_EQ(b.step, before + after);
+    ASSERT_EQ(a.particles.size(), b.particles.size());
+    for (std::size_t k = 0; k < a.particles.size(); ++k) {
+        ASSERT_EQ(bits(a.particles.position[k].x), bits(b.particles.position[k].x)) << k;
+        ASSERT_EQ(bits(a.particles.position[k].y), bits(b.particles.position[k].y)) << k;
+    }
+    const DomainInventory& ia = a.fluid.inventory;
+    const DomainInventory& ib = b.fluid.inventory;
+    ASSERT_EQ(ia.size(), ib.size());
+    ASSERT_GT(ia.size(), 0u);
+    for (std::size_t d = 0; d < ia.size(); ++d) {
+        ASSERT_EQ(bits(ia.fluid_volume[d]), bits(ib.fluid_volume[d])) << d;
+        ASSERT_EQ(bits(ia.pressure[d]), bits(ib.pressure[d])) << d;
+    }
+    EXPECT_EQ(bits(a.fluid.balance.injected.sum), bits(b.fluid.balance.injected.sum));
+    EXPECT_EQ(bits(a.fluid.balance.injected.compensation),
+              bits(b.fluid.balance.injected.compensation));
+    for (std::size_t side = 0; side < 4; ++side) {
+        EXPECT_EQ(bits(a.fluid.balance.outflow[side].sum), bits(b.fluid.balance.outflow[side].sum));
+        EXPECT_EQ(bits(a.fluid.balance.outflow[side].compensation),
+                  bits(b.fluid.balance.outflow[side].compensation));
+    }
+    // And the rest of the state, bit for bit.
+    EXPECT_TRUE(encode_checkpoint(fluid_checkpoint(*original)) ==
+                encode_checkpoint(fluid_checkpoint(*restored)))
+        << "the final states differ";
+
+    // Not two frozen states: the particles moved, fluid crossed the boundary, the
+    // domains hold pressure and the network changed after the restore (a topology
+    // change rebuilds it from the restored one).
+    EXPECT_NE(bits(a.particles.position[0].x), bits(saved.simulation.particles.position[0].x));
+    const auto left = static_cast<std::size_t>(WallSide::left);
+    EXPECT_NE(bits(a.fluid.balance.outflow[left].value()),
+              bits(saved.simulation.fluid.balance.outflow[left].value()));
+    EXPECT_GT(*std::max_element(ia.pressure.begin(), ia.pressure.end()), 0.0);
+    EXPECT_GT(a.fluid.topology_changes, saved.simulation.fluid.topology_changes)
+        << "no topology change after the checkpoint: drive the platen faster";
+    if (!ring.empty()) {
+        EXPECT_GT(a.fluid.balance.injected.value(),
+                  saved.simulation.fluid.balance.injected.value());
+        const std::int32_t hole = original->fluid().borehole_domain();
+        ASSERT_GE(hole, 0);
+        EXPECT_EQ(ia.kind[static_cast<std::size_t>(hole)], DomainKind::cavity);
+    }
+}
+
+} // namespace
+
+TEST(CheckpointResume, FluidRunResumesBitIdentically) {
+    // Left 1 MPa, right drained, no borehole; the platen moves 0.7 % of the height.
+    expect_fluid_resume_bit_identical(0.0, true, 3.0, 300, 300);
+}
+
+TEST(CheckpointResume, FluidRunWithInjectionResumesBitIdentically) {
+    // The same with a 4 mm borehole and a constant injection into it; 2 % of the height.
+    expect_fluid_resume_bit_identical(4e-3, false, 10.0, 300, 300);
 }
