@@ -9,6 +9,7 @@
 #include "io/output_directory.hpp"
 #include "io/table_writers.hpp"
 #include "packing/packing.hpp"
+#include "scenarios/permeability_calibration.hpp"
 #include "scenarios/run_scenario.hpp"
 
 #include <CLI/CLI.hpp>
@@ -105,6 +106,61 @@ int command_pack(const std::string& case_file, const std::string& out_dir, bool 
     return 0;
 }
 
+int command_calibrate_permeability(const std::string& case_file, const std::string& out_dir,
+                                   const hfdem::PermeabilityCalibrationOptions& calibration,
+                                   int threads, bool quiet, bool overwrite) {
+    const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
+    hfdem::check_permeability_calibration(config, calibration);
+    hfdem::validate_case_with_specimen(config); // before anything is written
+    if (!out_dir.empty())
+        hfdem::prepare_output_directory(out_dir, overwrite ? hfdem::OutputMode::overwrite
+                                                           : hfdem::OutputMode::fresh);
+    hfdem::install_stop_signal_handlers();
+    hfdem::RunOptions options;
+    options.threads = threads;
+    options.stop_signal = hfdem::requested_stop_signal;
+    int count = 0;
+    const auto progress = [&](const hfdem::CalibrationIteration& step) {
+        if (!quiet)
+            std::cerr << fmt::format("[calibrate] {}/{}: w0 = {:.6g} m, k = {:.6g} m^2, k/target "
+                                     "= {:.5f}, {:.1f} s\n",
+                                     ++count, calibration.max_iterations, step.zero_load_aperture,
+                                     step.permeability, step.permeability / calibration.target,
+                                     step.wall_time);
+    };
+    hfdem::PermeabilityCalibration result =
+        hfdem::calibrate_permeability(config, calibration, options, progress);
+    if (!out_dir.empty()) {
+        result.last_run.summary["case_file"] = case_file;
+        hfdem::write_scenario_result(out_dir, result.last_run);
+        nlohmann::ordered_json summary = hfdem::calibration_summary(result, calibration);
+        summary["case_file"] = case_file;
+        hfdem::write_file_atomically(std::filesystem::path(out_dir) / "calibration.json",
+                                     summary.dump(2) + "\n");
+        if (!quiet)
+            std::cerr << "wrote " << out_dir << "/calibration.json\n";
+    }
+    if (result.stop_signal != 0) {
+        std::cerr << fmt::format("hfdem: calibrate permeability: {} after {} completed runs\n",
+                                 hfdem::stop_signal_name(result.stop_signal),
+                                 result.iterations.size());
+        return 128 + result.stop_signal;
+    }
+    const hfdem::CalibrationIteration& last = result.iterations.back();
+    if (!result.converged) {
+        std::cerr << fmt::format(
+            "hfdem: calibrate permeability: {}: not converged in {} runs: k = {:.6g} m^2 at w0 = "
+            "{:.6g} m is {:+.3g} % off the target {:.6g} m^2 (tolerance {:.3g} %); the next "
+            "estimate would be w0 = {:.6g} m (raise --max-iterations or --tolerance)\n",
+            case_file, result.iterations.size(), last.permeability, last.zero_load_aperture,
+            100.0 * (last.permeability / calibration.target - 1.0), calibration.target,
+            100.0 * calibration.tolerance, *result.next_zero_load_aperture);
+        return exit_run_error;
+    }
+    std::cout << fmt::format("w0_m = {:.6g}\n", last.zero_load_aperture);
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -135,6 +191,33 @@ int main(int argc, char** argv) {
     pack->add_option("--out", out_dir, "output directory")->required();
     pack->add_flag("--overwrite", overwrite, "allow writing into a non-empty directory");
 
+    auto* calibrate = app.add_subcommand("calibrate", "calibrate a micro-parameter of a case");
+    calibrate->require_subcommand(1);
+    hfdem::PermeabilityCalibrationOptions calibration;
+    auto* calibrate_permeability = calibrate->add_subcommand(
+        "permeability", "find the zero-load aperture w0 (fluid.zero_load_aperture_m) that gives "
+                        "a target permeability in the case's permeability test");
+    calibrate_permeability->add_option("case", case_file, "case file (TOML), scenario permeability")
+        ->required();
+    calibrate_permeability
+        ->add_option("--target-m2", calibration.target, "target permeability, m^2")
+        ->required();
+    calibrate_permeability->add_option(
+        "--out", out_dir, "output directory: calibration.json and the final run's report");
+    calibrate_permeability->add_flag("--overwrite", overwrite,
+                                     "allow writing into a non-empty directory");
+    calibrate_permeability
+        ->add_option("--tolerance", calibration.tolerance,
+                     "converged when |k / target - 1| <= this")
+        ->capture_default_str();
+    calibrate_permeability
+        ->add_option("--max-iterations", calibration.max_iterations,
+                     "runs of the permeability test at most")
+        ->capture_default_str();
+    calibrate_permeability->add_option("--threads", threads, "OpenMP threads")
+        ->check(CLI::Range(1, 1024));
+    calibrate_permeability->add_flag("--quiet", quiet, "no progress lines on stderr");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (run->parsed())
@@ -143,6 +226,9 @@ int main(int argc, char** argv) {
             return command_check(case_file);
         if (pack->parsed())
             return command_pack(case_file, out_dir, overwrite);
+        if (calibrate_permeability->parsed())
+            return command_calibrate_permeability(case_file, out_dir, calibration, threads, quiet,
+                                                  overwrite);
     } catch (const hfdem::InputError& e) {
         std::cerr << e.what();
         return exit_input_error;
