@@ -1,0 +1,636 @@
+// Cost of the fluid stage as a fraction of the coupled step (spec sections 8-9) on the
+// 200 x 200 mm, 20 mm hole reference specimens of models B (r 0.5-1.0 mm, ~19,800
+// particles) and A (r 0.5-2.5 mm, ~6,500 particles), with an open, pressurized crack
+// whose domains the explicit scheme could not step stably (dt > its bound).
+//
+// Set-up per model (once, one thread; the open crack is made, not grown: growing it by
+// injection takes far longer than a benchmark's set-up, see prepare()):
+//   1. the specimen in four walls, servo-confined for `confinement_steps` (10 MPa on x,
+//      5 MPa on y; not run to convergence: the walls end within a few % of the targets);
+//   2. every bond crossing the line y = centre with its midpoint within
+//      `crack_half_length` of the centre broken (a frictional contact from then on);
+//   3. the fluid on (w0 of the model, mu = 1e-4 Pa s, K_f = 2 GPa, sides drained at
+//      0 Pa) and the injection `injection_rate` into the borehole;
+//   4. the crack faces pushed apart by an elliptic opening (Model::crack_opening at
+//      the centre), the borehole and the crack domains filled to `fill_pressure`;
+//   5. `opening_steps` coupled steps: the pressurized crack settles (it stays open at
+//      tens of micrometres, a few bonds at its tips break).
+// That state is then timed, each repeat from a fresh restore():
+//   (a) N coupled steps (the injection goes on);
+//   (b) N steps of the same state with the fluid off (state.fluid.enabled = false);
+// fraction = (t_coupled - t_mechanics) / t_coupled, medians of R repeats, 1 and 2
+// threads. Then the parts of one fluid step, re-run here on copies of the coupled
+// state's network, inventory and a solver of the same graph (FluidCoupling keeps no
+// per-part timer; the code mirrors fluid_coupling.cpp), one thread, minimum of 20
+// calls, and what one topology change costs (network rebuild, domain transfer, solver
+// topology).
+//
+// Prints JSON lines (particle_steps_per_s: particles x steps / median seconds):
+//   {"benchmark": "setup-B", ...}                     the state that is timed
+//   {"benchmark": "coupled-B", "particles": N, "threads": T, "steps": S,
+//    "particle_steps_per_s": X, "seconds": [...]}
+//   {"benchmark": "mechanics-B", ...}                 the same state, fluid off
+//   {"benchmark": "stage-fluid-B", "threads": T, "fraction_of_step": F,
+//    "fluid_seconds_per_step": ..., "topology_changes": ..., "max_aperture_m": ...,
+//    "dt_over_explicit_bound": ...}
+//   {"benchmark": "fluid-parts-B", ...}               milliseconds per part
+// and likewise for A.
+// Usage: bench_coupled [steps] [repeats] [models]   (models: "BA" (default), "B" or "A")
+#include "fluid/corner_geometry.hpp"
+#include "fluid/domain_transfer.hpp"
+#include "io/case_config.hpp"
+#include "scenarios/specimen_setup.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+using namespace hfdem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values[values.size() / 2];
+}
+
+// The set-up of the benchmark (see the header comment).
+constexpr std::int64_t confinement_steps = 3000;
+constexpr double confinement_x = 10e6;     // Pa, left and right walls
+constexpr double confinement_y = 5e6;      // Pa, bottom and top walls
+constexpr double crack_half_length = 0.06; // m from the hole's centre, both wings
+constexpr double opening_decay = 0.06;     // m from the line: the displacement fades to 0
+constexpr double fill_pressure = 15e6;     // Pa in the borehole and the crack once filled
+constexpr double injection_rate = 0.05;    // m^3/s (per metre of thickness)
+constexpr std::int64_t opening_steps = 1000;
+constexpr std::int64_t warm_up_steps = 20; // before each timed run: caches, first rebuild
+
+struct Model {
+    std::string name;
+    double radius_max = 0.0;
+    double young_modulus = 0.0;
+    double stiffness_ratio = 0.0;
+    double tensile_strength = 0.0;
+    double shear_strength = 0.0;
+    double zero_load_aperture = 0.0;
+    // m, at the centre (elliptic profile): wide enough that dt exceeds the explicit
+    // bound of the crack domains (V_r / (K_f sum C) grows with the particle size)
+    double crack_opening = 0.0;
+};
+
+CaseConfig model_config(const Model& m) {
+    CaseConfig config;
+    config.packing.shape.outline = SpecimenShape::Outline::rectangle;
+    config.packing.shape.width = 0.2;
+    config.packing.shape.height = 0.2;
+    config.packing.shape.borehole_diameter = 0.02;
+    config.packing.radius_min = 0.5e-3;
+    config.packing.radius_max = m.radius_max;
+    config.rock.young_modulus = m.young_modulus;
+    config.rock.stiffness_ratio = m.stiffness_ratio;
+    config.rock.tensile_strength = m.tensile_strength;
+    config.rock.shear_strength = m.shear_strength;
+    config.fluid.channel.zero_load_aperture = m.zero_load_aperture;
+    config.fluid.fluid.viscosity = 1e-4;
+    config.fluid.fluid.bulk_modulus = 2e9; // the sides stay drained at 0 Pa (the default)
+    return config;
+}
+
+// What the fluid stage's statistics say about the current state.
+struct FluidSnapshot {
+    double max_aperture = 0.0;
+    double dt_over_bound = 0.0;
+    double borehole_pressure = 0.0;
+    double max_pressure = 0.0;
+    std::int64_t topology_changes = 0;
+    int cg_iterations = 0;
+    int saturated_domains = 0;
+};
+
+FluidSnapshot fluid_snapshot(const Simulation& sim) {
+    const FluidCoupling& fluid = sim.fluid();
+    FluidSnapshot s;
+    for (const double w : fluid.aperture())
+        s.max_aperture = std::max(s.max_aperture, w);
+    const double bound = fluid.statistics().last_step.explicit_stable_dt;
+    s.dt_over_bound = std::isfinite(bound) && bound > 0.0 ? sim.time_step() / bound : 0.0;
+    s.borehole_pressure = fluid.borehole_pressure();
+    for (const double p : fluid.inventory().pressure)
+        s.max_pressure = std::max(s.max_pressure, p);
+    s.topology_changes = fluid.statistics().topology_changes;
+    s.cg_iterations = fluid.statistics().last_step.cg_iterations;
+    s.saturated_domains = fluid.statistics().last_step.saturated_domains;
+    return s;
+}
+
+nlohmann::ordered_json snapshot_json(const FluidSnapshot& s) {
+    nlohmann::ordered_json j;
+    j["max_aperture_m"] = s.max_aperture;
+    j["dt_over_explicit_bound"] = s.dt_over_bound;
+    j["borehole_pressure_pa"] = s.borehole_pressure;
+    j["max_pressure_pa"] = s.max_pressure;
+    j["topology_changes"] = s.topology_changes;
+    j["cg_iterations"] = s.cg_iterations;
+    j["saturated_domains"] = s.saturated_domains;
+    return j;
+}
+
+struct Prepared {
+    CaseConfig config;
+    FluidParameters fluid;
+    SimulationState state; // fluid on, crack open: what every timed run starts from
+};
+
+// Builds, confines, cracks and pressurizes the specimen of model m.
+Prepared prepare(const Model& m) {
+    omp_set_num_threads(1);
+    const auto start = Clock::now();
+    Prepared out;
+    out.config = model_config(m);
+    out.fluid = fluid_parameters(out.config);
+    Specimen specimen = build_specimen(out.config, {true, true, true, true});
+    Simulation& sim = *specimen.simulation;
+    for (WallSide side : all_wall_sides) {
+        Wall& wall = sim.walls()[side];
+        wall.control = WallControl::servo;
+        wall.target_stress =
+            side == WallSide::left || side == WallSide::right ? confinement_x : confinement_y;
+    }
+    sim.run(confinement_steps);
+    const double confined_s = seconds_since(start);
+
+    // The crack: bonds whose ends lie on both sides of y = centre (a centre on the line
+    // counts as above), midpoint within crack_half_length of the centre in x.
+    const Vec2 centre = out.config.packing.shape.centre();
+    const Particles& p = sim.particles();
+    std::int64_t broken = 0, filled_domains = 0;
+    for (Bond& b : sim.bonds()) {
+        const Vec2 xi = p.position[static_cast<std::size_t>(b.i)];
+        const Vec2 xj = p.position[static_cast<std::size_t>(b.j)];
+        const bool above_i = xi.y >= centre.y, above_j = xj.y >= centre.y;
+        if (b.intact && above_i != above_j &&
+            std::abs(0.5 * (xi.x + xj.x) - centre.x) <= crack_half_length) {
+            b.intact = false;
+            ++broken;
+        }
+    }
+
+    const auto intact_before = static_cast<std::int64_t>(sim.intact_bond_count());
+    const SpecimenShape& shape = out.config.packing.shape;
+    sim.enable_fluid(out.fluid, borehole_ring_particles(specimen.packing), shape.width,
+                     shape.height);
+    sim.fluid().set_injection_rate(injection_rate);
+    // Opens the crack: every particle within crack_half_length of the centre in x moves
+    // away from the line by half the elliptic opening at its x, fading linearly to
+    // nothing at opening_decay from the line (a smooth field: the rock around is
+    // compressed, not torn). The fluid is on already, so the opened volume is pore
+    // space that the injection has to fill.
+    Particles& q = sim.particles();
+    for (std::size_t k = 0; k < q.size(); ++k) {
+        const double x = (q.position[k].x - centre.x) / crack_half_length;
+        const double dy = q.position[k].y - centre.y;
+        if (std::abs(x) >= 1.0 || std::abs(dy) >= opening_decay)
+            continue;
+        const double half = 0.5 * m.crack_opening * std::sqrt(1.0 - x * x);
+        q.position[k].y += (dy >= 0.0 ? half : -half) * (1.0 - std::abs(dy) / opening_decay);
+    }
+    // Filling the opened crack by the injection alone takes far longer than a set-up
+    // (tried on model A: 0.5 m^3/s for 3,000 steps saturated 4 of its domains, one
+    // after the other through the channels, while the unfilled crack closed from 28 to
+    // 7 um), so the fill is written into the state: the borehole and every domain beside
+    // a crack channel saturated at fill_pressure (E17: V_f = V_p + P V_r / K_f), the
+    // added volume booked as injected so that the balance still closes.
+    sim.step(); // V_r and the apertures at the opened positions
+    SimulationState filled = sim.state();
+    {
+        const FluidCoupling& fluid = sim.fluid();
+        const auto sources = fluid.channel_sources();
+        const auto channels = fluid.network().channels();
+        std::vector<std::int32_t> crack_domains{fluid.network().borehole_domain()};
+        for (std::size_t k = 0; k < channels.size(); ++k) {
+            if (sources[k].contact)
+                continue;
+            const Bond& bond = sim.bonds()[static_cast<std::size_t>(sources[k].index)];
+            if (bond.i != channels[k].i || bond.j != channels[k].j)
+                throw std::logic_error("channel and source disagree");
+            if (bond.intact)
+                continue;
+            for (const std::int32_t side : {channels[k].plus_side, channels[k].minus_side})
+                if (is_domain(side))
+                    crack_domains.push_back(side);
+        }
+        std::sort(crack_domains.begin(), crack_domains.end());
+        crack_domains.erase(std::unique(crack_domains.begin(), crack_domains.end()),
+                            crack_domains.end());
+        DomainInventory& inv = filled.fluid.inventory;
+        for (const std::int32_t d : crack_domains) {
+            const auto u = static_cast<std::size_t>(d);
+            const double target =
+                inv.pore_volume(u) + fill_pressure * inv.apparent_volume[u] / inv.bulk_modulus;
+            if (target > inv.fluid_volume[u]) {
+                filled.fluid.balance.add_injected(target - inv.fluid_volume[u]);
+                inv.fluid_volume[u] = target;
+            }
+        }
+        inv.refresh_pressures();
+        filled_domains = static_cast<std::int64_t>(crack_domains.size());
+    }
+    sim.restore(filled, &out.fluid);
+    for (std::int64_t done = 0; done < opening_steps; done += 250) {
+        sim.run(250);
+        const FluidSnapshot s = fluid_snapshot(sim);
+        std::cerr << "[" << m.name << "] opening step " << done + 250
+                  << ": borehole P = " << s.borehole_pressure * 1e-6
+                  << " MPa, max P = " << s.max_pressure * 1e-6
+                  << " MPa, max w = " << s.max_aperture * 1e6
+                  << " um, dt/bound = " << s.dt_over_bound << ", cg = " << s.cg_iterations
+                  << ", sat = " << s.saturated_domains
+                  << ", topology changes = " << s.topology_changes
+                  << ", intact bonds = " << sim.intact_bond_count() << "\n";
+    }
+    out.state = sim.state();
+
+    nlohmann::ordered_json line;
+    line["benchmark"] = "setup-" + m.name;
+    line["particles"] = sim.particles().size();
+    line["bonds"] = sim.bonds().size();
+    line["time_step_s"] = sim.time_step();
+    line["confinement_steps"] = confinement_steps;
+    line["wall_stress_x_pa"] = sim.wall_stress(WallSide::right);
+    line["wall_stress_y_pa"] = sim.wall_stress(WallSide::top);
+    line["crack_bonds_broken"] = broken;
+    line["bonds_broken_by_opening"] =
+        intact_before - static_cast<std::int64_t>(sim.intact_bond_count());
+    line["crack_opening_m"] = m.crack_opening;
+    line["filled_domains"] = filled_domains;
+    line["fill_pressure_pa"] = fill_pressure;
+    line["injection_rate_m3_s"] = injection_rate;
+    line["opening_steps"] = opening_steps;
+    line["domains"] = sim.fluid().network().domain_count();
+    line["channels"] = sim.fluid().network().channels().size();
+    line["state"] = snapshot_json(fluid_snapshot(sim));
+    line["confine_seconds"] = confined_s;
+    line["fluid_balance_relative_error"] = sim.fluid().balance_report().relative_error;
+    line["setup_seconds"] = seconds_since(start);
+    std::cout << line.dump() << std::endl;
+    return out;
+}
+
+std::unique_ptr<Simulation> restored(const Prepared& prep, const SimulationState& state) {
+    auto sim = std::make_unique<Simulation>(state.particles, state.walls,
+                                            mechanics_parameters(prep.config));
+    sim->restore(state, state.fluid.enabled ? &prep.fluid : nullptr);
+    return sim;
+}
+
+// One timed run: seconds, and what the steps did (neighbour rebuilds, CG iterations).
+struct TimedRun {
+    double seconds = 0.0;
+    std::int64_t rebuilds = 0;
+    std::int64_t cg_iterations = 0;
+};
+
+TimedRun time_steps(Simulation& sim, std::int64_t steps) {
+    sim.run(warm_up_steps);
+    TimedRun run;
+    const std::int64_t rebuilds = sim.neighbour_rebuilds();
+    const auto start = Clock::now();
+    for (std::int64_t k = 0; k < steps; ++k) {
+        sim.step();
+        run.cg_iterations += sim.fluid().statistics().last_step.cg_iterations;
+    }
+    run.seconds = seconds_since(start);
+    run.rebuilds = sim.neighbour_rebuilds() - rebuilds;
+    return run;
+}
+
+// Milliseconds per call of f, the minimum over `calls` calls (the least disturbed).
+template <typename F> double min_ms(int calls, F&& f) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < calls; ++k) {
+        const auto start = Clock::now();
+        f();
+        best = std::min(best, 1e3 * seconds_since(start));
+    }
+    return best;
+}
+
+// The parts of FluidCoupling::step re-run on copies, in the order of the step.
+nlohmann::ordered_json fluid_parts(const std::string& name, const Prepared& prep, int calls) {
+    omp_set_num_threads(1);
+    auto sim_ptr = restored(prep, prep.state);
+    Simulation& sim = *sim_ptr;
+    sim.run(warm_up_steps); // the records hold this step's forces, the fluid its apertures
+    const Particles& P = sim.particles();
+    const FluidCoupling& fluid = sim.fluid();
+    const FluidParameters& par = fluid.parameters();
+    const double t = sim.parameters().rock.thickness;
+    const double dt = sim.time_step();
+    Bonds bonds = sim.bonds();
+    Contacts contacts = sim.contacts();
+
+    // Adjacency: the gap test of every bond and contact record (collect_adjoining).
+    std::vector<ParticlePair> pairs;
+    std::vector<ChannelSource> sources;
+    pairs.reserve(bonds.size() + contacts.size());
+    sources.reserve(bonds.size() + contacts.size());
+    const auto gap = [&](std::int32_t i, std::int32_t j) {
+        return norm(P.position[static_cast<std::size_t>(j)] -
+                    P.position[static_cast<std::size_t>(i)]) -
+               P.radius[static_cast<std::size_t>(i)] - P.radius[static_cast<std::size_t>(j)];
+    };
+    const double limit = par.separation_limit;
+    const double adjacency_ms = min_ms(calls, [&] {
+        pairs.clear();
+        sources.clear();
+        for (std::size_t k = 0; k < bonds.size(); ++k) {
+            Bond& b = bonds[k];
+            const double g = gap(b.i, b.j);
+            b.adjoining = b.intact || g <= 0.0 || (b.adjoining && g < limit);
+            if (b.adjoining) {
+                pairs.emplace_back(b.i, b.j);
+                sources.push_back({static_cast<std::int32_t>(k), false});
+            }
+        }
+        for (std::size_t k = 0; k < contacts.size(); ++k) {
+            Contact& c = contacts[k];
+            const double g = gap(c.i, c.j);
+            c.adjoining = g <= 0.0 || (c.adjoining && g < limit);
+            if (c.adjoining) {
+                pairs.emplace_back(c.i, c.j);
+                sources.push_back({static_cast<std::int32_t>(k), true});
+            }
+        }
+    });
+
+    // V_r: the polygon areas and the inventory update (update_apparent_volumes).
+    FlowNetwork network = fluid.network();
+    const double areas_ms = min_ms(calls, [&] { network.update_areas(P.position); });
+    DomainInventory inventory = fluid.inventory();
+    std::vector<double> volume(inventory.size());
+    const double inventory_ms = min_ms(calls, [&] {
+        for (std::size_t d = 0; d < volume.size(); ++d)
+            volume[d] = network.domains()[d].area * t;
+        inventory.update_apparent_volumes(volume);
+    });
+    inventory = fluid.inventory(); // the solver below starts from the real one
+
+    // Apertures and conductances (evaluate_apertures), from the coupling's sources.
+    const auto src = fluid.channel_sources();
+    const std::size_t m = src.size();
+    std::vector<double> force(m), opening(m), ri(m), rj(m), aperture(m), conductance(m);
+    const double apertures_ms = min_ms(calls, [&] {
+        for (std::size_t k = 0; k < m; ++k) {
+            std::int32_t i = 0, j = 0;
+            double f = 0.0, rest = 0.0;
+            if (src[k].contact) {
+                const Contact& c = sim.contacts()[static_cast<std::size_t>(src[k].index)];
+                i = c.i;
+                j = c.j;
+                f = c.normal_force;
+                rest =
+                    P.radius[static_cast<std::size_t>(i)] + P.radius[static_cast<std::size_t>(j)];
+            } else {
+                const Bond& b = sim.bonds()[static_cast<std::size_t>(src[k].index)];
+                i = b.i;
+                j = b.j;
+                f = b.normal_force;
+                rest = b.intact ? b.rest_distance
+                                : P.radius[static_cast<std::size_t>(i)] +
+                                      P.radius[static_cast<std::size_t>(j)];
+            }
+            force[k] = f;
+            opening[k] = norm(P.position[static_cast<std::size_t>(j)] -
+                              P.position[static_cast<std::size_t>(i)]) -
+                         rest;
+            ri[k] = P.radius[static_cast<std::size_t>(i)];
+            rj[k] = P.radius[static_cast<std::size_t>(j)];
+        }
+        evaluate_channels({force, opening, ri, rj}, par.channel, par.fluid, t, aperture,
+                          conductance);
+    });
+
+    // The pressure solve (a fresh solver on the same graph; each call is one more step).
+    const auto channels = network.channels();
+    std::vector<int> node_a(channels.size()), node_b(channels.size());
+    for (std::size_t k = 0; k < channels.size(); ++k) {
+        int a = channels[k].plus_side, b = channels[k].minus_side;
+        if (!is_domain(a) && !is_domain(b))
+            a = b = 0;
+        node_a[k] = a;
+        node_b[k] = b;
+    }
+    PressureSolver solver(par.solver);
+    const double set_topology_ms = min_ms(3, [&] {
+        solver.set_topology({network.domain_count(), node_a, node_b});
+    });
+    FluidBalance balance = fluid.balance();
+    const Injection injection{network.borehole_domain(), fluid.injection_rate()};
+    std::vector<double> solve_ms;
+    int cg = 0, passes = 0;
+    for (int k = 0; k < calls; ++k) {
+        const auto start = Clock::now();
+        const FluidStepReport report =
+            solver.step(inventory, fluid.conductance(), par.boundaries, injection, dt, balance);
+        solve_ms.push_back(1e3 * seconds_since(start));
+        cg += report.cg_iterations;
+        passes += report.active_set_iterations;
+    }
+
+    // E19 and E20 (compute_forces), on the coupling's network and pressures.
+    std::vector<std::int32_t> corner_domain(network.corners().size());
+    for (std::int32_t d = 0; d < network.domain_count(); ++d) {
+        const FlowDomain& dom = network.domains()[static_cast<std::size_t>(d)];
+        std::fill(corner_domain.begin() + dom.corner_begin, corner_domain.begin() + dom.corner_end,
+                  d);
+    }
+    std::vector<Vec2> fluid_force(P.size());
+    std::vector<double> fluid_moment(P.size());
+    const auto& pressure = fluid.inventory().pressure;
+    const auto side_pressure = [&](std::int32_t side) {
+        if (is_domain(side))
+            return pressure[static_cast<std::size_t>(side)];
+        const FluidBoundary& b = par.boundaries[static_cast<std::size_t>(boundary_side(side))];
+        return b.kind == FluidBoundaryKind::fixed_pressure ? b.pressure : 0.0;
+    };
+    const auto corners = network.corners();
+    const double forces_ms = min_ms(calls, [&] {
+        std::fill(fluid_force.begin(), fluid_force.end(), Vec2{});
+        std::fill(fluid_moment.begin(), fluid_moment.end(), 0.0);
+        for (std::size_t p = 0; p < P.size(); ++p) {
+            Vec2 f{};
+            for (const std::int32_t q : network.particle_corners(static_cast<std::int32_t>(p))) {
+                const double pr =
+                    pressure[static_cast<std::size_t>(corner_domain[static_cast<std::size_t>(q)])];
+                if (pr == 0.0)
+                    continue;
+                const CornerDirections e =
+                    corner_directions(corners[static_cast<std::size_t>(q)], P.position);
+                f += (pr * P.radius[p] * t) * arc_pressure_direction(e.e_a, e.e_b);
+            }
+            fluid_force[p] = f;
+        }
+        const auto aperture_now = fluid.aperture();
+        for (std::size_t k = 0; k < channels.size(); ++k) {
+            const FlowChannel& c = channels[k];
+            if (c.plus_side == c.minus_side)
+                continue;
+            const double dp = side_pressure(c.plus_side) - side_pressure(c.minus_side);
+            if (dp == 0.0)
+                continue;
+            const Vec2 delta = P.position[static_cast<std::size_t>(c.j)] -
+                               P.position[static_cast<std::size_t>(c.i)];
+            const Vec2 s = perp(delta / norm(delta));
+            const double f = 0.5 * aperture_now[k] * dp * t;
+            fluid_force[static_cast<std::size_t>(c.i)] -= f * s;
+            fluid_force[static_cast<std::size_t>(c.j)] -= f * s;
+            fluid_moment[static_cast<std::size_t>(c.i)] -=
+                P.radius[static_cast<std::size_t>(c.i)] * f;
+            fluid_moment[static_cast<std::size_t>(c.j)] +=
+                P.radius[static_cast<std::size_t>(c.j)] * f;
+        }
+    });
+
+    // A topology change: the network's pairs less one crack channel (a broken bond, as
+    // when its gap passes g_s), the network rebuilt and the old -> new domain transfer
+    // computed (change_topology; set_topology above is its third part).
+    const FluidState fs = fluid.state();
+    std::vector<ParticlePair> changed_pairs = fs.network_pairs;
+    for (std::size_t k = 0; k < src.size(); ++k)
+        if (!src[k].contact && !sim.bonds()[static_cast<std::size_t>(src[k].index)].intact) {
+            changed_pairs.erase(changed_pairs.begin() + static_cast<std::ptrdiff_t>(k));
+            break;
+        }
+    FlowNetwork next;
+    const FlowNetworkInput input{P.position,       P.radius, changed_pairs,
+                                 fs.borehole_ring, fs.width, fs.height};
+    const int few = std::max(1, calls / 4);
+    const double rebuild_ms = min_ms(few, [&] { next.rebuild(input); });
+    DomainTransfer transfer;
+    const double transfer_ms = min_ms(few, [&] { transfer.compute(network, next, P.position); });
+
+    // One whole fluid step on the frozen skeleton (the sum of the above), and whole
+    // steps with and without the fluid: the least disturbed estimate of the fraction.
+    const double fluid_only_ms = min_ms(calls, [&] { sim.step_fluid_only(dt); });
+    const double coupled_ms = min_ms(calls, [&] { sim.step(); });
+    SimulationState dry = prep.state;
+    dry.fluid.enabled = false;
+    auto plain = restored(prep, dry);
+    plain->run(warm_up_steps);
+    const double mechanics_ms = min_ms(calls, [&] { plain->step(); });
+
+    nlohmann::ordered_json line;
+    line["benchmark"] = "fluid-parts-" + name;
+    line["threads"] = 1;
+    line["calls"] = calls;
+    line["adjacency_ms"] = adjacency_ms;
+    line["update_areas_ms"] = areas_ms;
+    line["inventory_update_ms"] = inventory_ms;
+    line["apertures_ms"] = apertures_ms;
+    line["solver_min_ms"] = *std::min_element(solve_ms.begin(), solve_ms.end());
+    line["solver_median_ms"] = median(solve_ms);
+    line["cg_iterations_per_solve"] = static_cast<double>(cg) / calls;
+    line["active_set_passes_per_solve"] = static_cast<double>(passes) / calls;
+    line["forces_ms"] = forces_ms;
+    line["topology_change_rebuild_ms"] = rebuild_ms;
+    line["topology_change_transfer_ms"] = transfer_ms;
+    line["topology_change_set_topology_ms"] = set_topology_ms;
+    line["fluid_step_frozen_ms"] = fluid_only_ms;
+    line["coupled_step_ms"] = coupled_ms;
+    line["mechanics_step_ms"] = mechanics_ms;
+    line["fraction_of_step_from_minima"] = (coupled_ms - mechanics_ms) / coupled_ms;
+    line["domains"] = network.domain_count();
+    line["channels"] = channels.size();
+    return line;
+}
+
+void run_model(const Model& m, std::int64_t steps, int repeats) {
+    const Prepared prep = prepare(m);
+    SimulationState dry = prep.state;
+    dry.fluid.enabled = false;
+    const std::size_t particles = prep.state.particles.size();
+    const auto rate = [&](double seconds) {
+        return static_cast<double>(particles) * static_cast<double>(steps) / seconds;
+    };
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        std::vector<double> coupled, mechanics;
+        FluidSnapshot after;
+        std::int64_t changes = 0;
+        double max_ratio = 0.0;
+        TimedRun wet_run, dry_run;
+        for (int r = 0; r < repeats; ++r) {
+            // Interleaved, so that a change of the machine's load hits both alike.
+            auto wet = restored(prep, prep.state);
+            const std::int64_t changes_before = wet->fluid().statistics().topology_changes;
+            wet_run = time_steps(*wet, steps);
+            coupled.push_back(wet_run.seconds);
+            after = fluid_snapshot(*wet);
+            changes = after.topology_changes - changes_before;
+            max_ratio = wet->fluid().statistics().max_explicit_stable_dt_ratio;
+            auto plain = restored(prep, dry);
+            dry_run = time_steps(*plain, steps);
+            mechanics.push_back(dry_run.seconds);
+        }
+        const double tc = median(coupled), tm = median(mechanics);
+        for (const auto& [kind, seconds, t, run] :
+             {std::tuple{"coupled-", &coupled, tc, &wet_run},
+              std::tuple{"mechanics-", &mechanics, tm, &dry_run}}) {
+            nlohmann::ordered_json line;
+            line["benchmark"] = kind + m.name;
+            line["particles"] = particles;
+            line["threads"] = threads;
+            line["steps"] = steps;
+            line["particle_steps_per_s"] = rate(t);
+            line["seconds"] = *seconds;
+            line["neighbour_rebuilds"] = run->rebuilds;
+            std::cout << line.dump() << std::endl;
+        }
+        nlohmann::ordered_json line;
+        line["benchmark"] = "stage-fluid-" + m.name;
+        line["threads"] = threads;
+        line["fraction_of_step"] = (tc - tm) / tc;
+        line["fluid_seconds_per_step"] = (tc - tm) / static_cast<double>(steps);
+        line["coupled_seconds_per_step"] = tc / static_cast<double>(steps);
+        line["mechanics_seconds_per_step"] = tm / static_cast<double>(steps);
+        line["topology_changes"] = changes;
+        line["max_aperture_m"] = after.max_aperture;
+        line["dt_over_explicit_bound"] = after.dt_over_bound;
+        line["max_dt_over_explicit_bound"] = max_ratio;
+        line["cg_iterations_per_step"] =
+            static_cast<double>(wet_run.cg_iterations) / static_cast<double>(steps);
+        line["borehole_pressure_pa"] = after.borehole_pressure;
+        std::cout << line.dump() << std::endl;
+    }
+    std::cout << fluid_parts(m.name, prep, 20).dump() << std::endl;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const std::int64_t steps = argc > 1 ? std::atoll(argv[1]) : 200;
+    const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
+    // Table 1: models B and A; the crack openings give dt / bound ~ 3 (see Model).
+    const Model b{"B", 1.0e-3, 84e9, 0.7, 21e6, 249e6, 5.775e-7, 80e-6};
+    const Model a{"A", 2.5e-3, 66e9, 0.55, 15.8e6, 157.5e6, 7.028e-7, 150e-6};
+    const std::string models = argc > 3 ? argv[3] : "BA";
+    for (const char name : models)
+        run_model(name == 'A' ? a : b, steps, repeats);
+    return 0;
+}
