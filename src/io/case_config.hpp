@@ -75,10 +75,12 @@ struct FluidConfig {
 // Servo walls on all four sides bring the specimen to a confining stress before the
 // test (spec section 6). Zero on both axes: no walls, the specimen stays unloaded.
 struct ConfinementConfig {
-    double stress_x = 0.0;          // Pa, on the left and right walls
-    double stress_y = 0.0;          // Pa, on the bottom and top walls
-    double tolerance = 0.01;        // every wall within this fraction of its target...
-    std::int64_t check_steps = 500; // ... at this many consecutive checks this far apart
+    double stress_x = 0.0;           // Pa, on the left and right walls
+    double stress_y = 0.0;           // Pa, on the bottom and top walls
+    std::int64_t ramp_steps = 20000; // the servo targets rise linearly over this many steps
+    double kinetic_fraction = 1e-3;  // equilibrium: kinetic energy below this x wall work...
+    double tolerance = 0.01;         // ... and every wall within this fraction of its target...
+    std::int64_t check_steps = 500;  // ... at this many consecutive checks this far apart
     std::int64_t checks_in_a_row = 5;
     std::int64_t max_steps = 2000000;
 };

@@ -816,9 +816,19 @@ CaseSchema make_schema() {
         "confinement.stress_y_mpa", mpa, non_negative(), optional_key(),
         "Target stress of the bottom and top servo walls.",
         [](auto& c) -> auto& { return c.confinement.stress_y; }));
+    k.push_back(integer(
+        "confinement.ramp_steps", units::steps, {ge(0.0), {}}, optional_key(),
+        "The servo targets rise linearly from 0 over this many steps (a slow approach "
+        "excites little ringing of the specimen).",
+        [](auto& c) -> auto& { return c.confinement.ramp_steps; }));
+    k.push_back(real(
+        "confinement.kinetic_fraction", none, {gt(0.0), lt(1.0)}, optional_key(),
+        "Equilibrium: the kinetic energy below this fraction of the work the walls did on the "
+        "specimen (sum of F dx / 2)...",
+        [](auto& c) -> auto& { return c.confinement.kinetic_fraction; }));
     k.push_back(real(
         "confinement.tolerance", none, {gt(0.0), lt(1.0)}, optional_key(),
-        "Equilibrium: every wall stress within this fraction of its target...",
+        "... and every wall stress within this fraction of its target...",
         [](auto& c) -> auto& { return c.confinement.tolerance; }));
     k.push_back(integer(
         "confinement.check_steps", units::steps, {ge(1.0), {}}, optional_key(),

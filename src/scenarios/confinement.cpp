@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -13,27 +14,52 @@ ConfinementOutcome confine_specimen(Simulation& simulation, const ConfinementCon
     ConfinementOutcome outcome;
     if (!(config.stress_x > 0.0 && config.stress_y > 0.0))
         return outcome;
+    // Spec section 6: left and bottom walls fixed, right and top servo-controlled.
+    std::array<double, 4> start_position{};
     for (WallSide side : all_wall_sides) {
         Wall& wall = simulation.walls()[side];
         if (!wall.active)
             throw SimulationError(fmt::format(
                 "confinement needs four active walls; the {} wall is not", wall_name(side)));
-        wall.control = WallControl::servo;
-        wall.target_stress =
-            side == WallSide::left || side == WallSide::right ? config.stress_x : config.stress_y;
+        start_position[static_cast<std::size_t>(side)] = wall.position;
+        const bool servo = side == WallSide::right || side == WallSide::top;
+        wall.control = servo ? WallControl::servo : WallControl::fixed;
+        wall.target_stress = 0.0;
     }
+    const auto target = [&](WallSide side) {
+        return side == WallSide::left || side == WallSide::right ? config.stress_x
+                                                                 : config.stress_y;
+    };
     std::int64_t in_a_row = 0;
     while (outcome.steps < config.max_steps) {
-        simulation.run(config.check_steps);
-        outcome.steps += config.check_steps;
-        double worst = 0.0;
+        // The targets rise linearly over ramp_steps, updated every 100 steps.
+        const std::int64_t burst =
+            std::min<std::int64_t>(outcome.steps < config.ramp_steps ? 100 : config.check_steps,
+                                   config.max_steps - outcome.steps);
+        const double ramp = config.ramp_steps > 0
+                                ? std::min(1.0, static_cast<double>(outcome.steps + burst) /
+                                                    static_cast<double>(config.ramp_steps))
+                                : 1.0;
+        for (WallSide side : {WallSide::right, WallSide::top})
+            simulation.walls()[side].target_stress = ramp * target(side);
+        simulation.run(burst);
+        outcome.steps += burst;
+        if (ramp < 1.0)
+            continue;
+        // Equilibrium: every wall at its target and the specimen no longer ringing (its
+        // kinetic energy a small fraction of the elastic work the walls put in).
+        double worst = 0.0, work = 0.0;
         for (WallSide side : all_wall_sides) {
             const Wall& wall = simulation.walls()[side];
-            worst = std::max(worst, std::abs(simulation.wall_stress(side) - wall.target_stress) /
-                                        wall.target_stress);
+            worst = std::max(worst,
+                             std::abs(simulation.wall_stress(side) - target(side)) / target(side));
+            work += 0.5 * std::abs(wall.normal_force) *
+                    std::abs(wall.position - start_position[static_cast<std::size_t>(side)]);
         }
         outcome.worst_relative_error = worst;
-        in_a_row = worst <= config.tolerance ? in_a_row + 1 : 0;
+        outcome.kinetic_to_work = work > 0.0 ? simulation.kinetic_energy() / work : 1.0;
+        const bool still = outcome.kinetic_to_work <= config.kinetic_fraction;
+        in_a_row = worst <= config.tolerance && still ? in_a_row + 1 : 0;
         if (in_a_row >= config.checks_in_a_row) {
             outcome.converged = true;
             return outcome;
@@ -42,9 +68,11 @@ ConfinementOutcome confine_specimen(Simulation& simulation, const ConfinementCon
             return outcome;
     }
     throw SimulationError(fmt::format(
-        "confinement: the wall stresses did not settle within {} steps (worst wall {:.3g} % "
-        "off its target, tolerance {:.3g} %); raise confinement.max_steps or the tolerance",
-        config.max_steps, 100.0 * outcome.worst_relative_error, 100.0 * config.tolerance));
+        "confinement: the specimen did not settle within {} steps (worst wall {:.3g} % off its "
+        "target, tolerance {:.3g} %; kinetic energy {:.3g} x the wall work, limit {:.3g}); raise "
+        "confinement.max_steps or the tolerances",
+        config.max_steps, 100.0 * outcome.worst_relative_error, 100.0 * config.tolerance,
+        outcome.kinetic_to_work, config.kinetic_fraction));
 }
 
 } // namespace hfdem

@@ -14,12 +14,15 @@ struct ConfinementOutcome {
     bool converged = false;
     int stop_signal = 0;               // the signal that interrupted it, 0 if none
     double worst_relative_error = 0.0; // max over the walls of |sigma - target| / target
+    double kinetic_to_work = 0.0;      // kinetic energy / the walls' work sum F dx / 2
 };
 
 // Brings a specimen inside four active walls to the confining stresses of the case
-// (spec section 6): the walls become servo walls with the targets, and the run goes
-// on until every wall's stress is within `tolerance` of its target at
-// `checks_in_a_row` checks `check_steps` apart. Throws SimulationError when that
+// (spec section 6): the left and bottom walls stay fixed, the right and top ones become
+// servo walls whose targets rise linearly over ramp_steps, and the run goes on until
+// every wall's stress is within `tolerance` of its target and the kinetic energy is
+// below kinetic_fraction x the walls' work, at `checks_in_a_row` checks `check_steps`
+// apart. Throws SimulationError when that
 // takes more than max_steps. Does nothing (0 steps) for an unconfined case.
 // `stop_signal` is asked at every check (see RunOptions::stop_signal).
 ConfinementOutcome confine_specimen(Simulation& simulation, const ConfinementConfig& config,
