@@ -4,6 +4,7 @@
 #include "fluid/corner_geometry.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -14,11 +15,6 @@ namespace {
 
 std::size_t at(std::int32_t i) {
     return static_cast<std::size_t>(i);
-}
-
-// The gap d - r_i - r_j of a pair at the current positions.
-double pair_gap(const Particles& p, std::int32_t i, std::int32_t j) {
-    return norm(p.position[at(j)] - p.position[at(i)]) - p.radius[at(i)] - p.radius[at(j)];
 }
 
 // Spec section 8: adjoining when bonded or touching; stays so while the gap is below
@@ -79,25 +75,48 @@ void FluidCoupling::saturate_all() {
 
 bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds,
                                       Contacts& contacts) {
+    // The flags record by record (in parallel: each record is its own), then the list
+    // in record order.
+    const double limit = parameters_.separation_limit;
+    const auto bond_count = static_cast<std::int64_t>(bonds.size());
+    const auto contact_count = static_cast<std::int64_t>(contacts.size());
+    bond_distance_.resize(bonds.size());
+    contact_distance_.resize(contacts.size());
+    const std::int64_t threshold = parameters_.parallel_min_items;
+#pragma omp parallel if (bond_count + contact_count >= threshold)
+    {
+#pragma omp for schedule(static) nowait
+        for (std::int64_t k = 0; k < bond_count; ++k) {
+            Bond& b = bonds[static_cast<std::size_t>(k)];
+            const double d = norm(particles.position[at(b.j)] - particles.position[at(b.i)]);
+            bond_distance_[static_cast<std::size_t>(k)] = d;
+            b.adjoining = adjoins(b.intact, b.adjoining,
+                                  d - particles.radius[at(b.i)] - particles.radius[at(b.j)], limit);
+        }
+#pragma omp for schedule(static)
+        for (std::int64_t k = 0; k < contact_count; ++k) {
+            Contact& c = contacts[static_cast<std::size_t>(k)];
+            const double d = norm(particles.position[at(c.j)] - particles.position[at(c.i)]);
+            contact_distance_[static_cast<std::size_t>(k)] = d;
+            c.adjoining = adjoins(false, c.adjoining,
+                                  d - particles.radius[at(c.i)] - particles.radius[at(c.j)], limit);
+        }
+    }
     pairs_.clear();
     sources_.clear();
-    const double limit = parameters_.separation_limit;
-    for (std::size_t k = 0; k < bonds.size(); ++k) {
-        Bond& b = bonds[k];
-        b.adjoining = adjoins(b.intact, b.adjoining, pair_gap(particles, b.i, b.j), limit);
-        if (b.adjoining) {
-            pairs_.emplace_back(b.i, b.j);
+    pair_distance_.clear();
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+        if (bonds[k].adjoining) {
+            pairs_.emplace_back(bonds[k].i, bonds[k].j);
             sources_.push_back({static_cast<std::int32_t>(k), false});
+            pair_distance_.push_back(bond_distance_[k]);
         }
-    }
-    for (std::size_t k = 0; k < contacts.size(); ++k) {
-        Contact& c = contacts[k];
-        c.adjoining = adjoins(false, c.adjoining, pair_gap(particles, c.i, c.j), limit);
-        if (c.adjoining) {
-            pairs_.emplace_back(c.i, c.j);
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+        if (contacts[k].adjoining) {
+            pairs_.emplace_back(contacts[k].i, contacts[k].j);
             sources_.push_back({static_cast<std::int32_t>(k), true});
+            pair_distance_.push_back(contact_distance_[k]);
         }
-    }
     return pairs_ != network_pairs_;
 }
 
@@ -110,7 +129,9 @@ void FluidCoupling::rebuild_network(std::span<const Vec2> position,
 }
 
 void FluidCoupling::index_corner_domains() {
-    corner_domain_.resize(network_.corners().size());
+    // The corners of the top-level outer walks follow all domain corners: they border
+    // the outside, which pushes on nothing (-1).
+    corner_domain_.assign(network_.corners().size(), -1);
     for (std::int32_t d = 0; d < network_.domain_count(); ++d) {
         const FlowDomain& domain = network_.domains()[at(d)];
         std::fill(corner_domain_.begin() + domain.corner_begin,
@@ -221,7 +242,10 @@ void FluidCoupling::update_apparent_volumes(std::span<const Vec2> position) {
 
 void FluidCoupling::evaluate_apertures(const Particles& particles, const Bonds& bonds,
                                        const Contacts& contacts) {
-    for (std::size_t k = 0; k < sources_.size(); ++k) {
+    const auto count = static_cast<std::int64_t>(sources_.size());
+#pragma omp parallel for schedule(static) if (count >= parameters_.parallel_min_items)
+    for (std::int64_t q = 0; q < count; ++q) {
+        const auto k = static_cast<std::size_t>(q);
         const ChannelSource s = sources_[k];
         std::int32_t i = 0, j = 0;
         double force = 0.0, rest = 0.0;
@@ -241,7 +265,7 @@ void FluidCoupling::evaluate_apertures(const Particles& particles, const Bonds& 
             rest = b.intact ? b.rest_distance : particles.radius[at(i)] + particles.radius[at(j)];
         }
         normal_force_[k] = force;
-        opening_[k] = norm(particles.position[at(j)] - particles.position[at(i)]) - rest;
+        opening_[k] = pair_distance_[k] - rest;
         radius_i_[k] = particles.radius[at(i)];
         radius_j_[k] = particles.radius[at(j)];
     }
@@ -257,45 +281,50 @@ double FluidCoupling::side_pressure(std::int32_t side) const {
 }
 
 void FluidCoupling::compute_forces(const Particles& particles) {
-    std::fill(fluid_force_.begin(), fluid_force_.end(), Vec2{});
-    std::fill(fluid_moment_.begin(), fluid_moment_.end(), 0.0);
     const double t = thickness_;
     const auto corners = network_.corners();
-    // E19, gathered per particle in corner order (deterministic).
-    for (std::size_t p = 0; p < particles.size(); ++p) {
+    const std::int64_t threshold = parameters_.parallel_min_items;
+    // E19, gathered per particle in corner order (deterministic for any thread count).
+    const auto n = static_cast<std::int64_t>(particles.size());
+#pragma omp parallel for schedule(static) if (n >= threshold)
+    for (std::int64_t q = 0; q < n; ++q) {
+        const auto p = static_cast<std::size_t>(q);
         Vec2 f{};
-        for (const std::int32_t q : network_.particle_corners(static_cast<std::int32_t>(p))) {
-            const double pressure = inventory_.pressure[at(corner_domain_[at(q)])];
+        for (const std::int32_t c : network_.particle_corners(static_cast<std::int32_t>(p))) {
+            const std::int32_t domain = corner_domain_[at(c)];
+            if (domain < 0)
+                continue;
+            const double pressure = inventory_.pressure[at(domain)];
             if (pressure == 0.0)
                 continue;
-            const CornerDirections e = corner_directions(corners[at(q)], particles.position);
+            const CornerDirections e = corner_directions(corners[at(c)], particles.position);
             f += (pressure * particles.radius[p] * t) * arc_pressure_direction(e.e_a, e.e_b);
         }
         fluid_force_[p] = f;
+        fluid_moment_[p] = 0.0;
     }
-    // E20: the drag of the channel flow on both walls, in channel order.
+    // E20: the drag of the channel flow on both walls, (w/2)(P+ - P-) t per channel (in
+    // parallel), then added to the particles in channel order.
     const auto channels = network_.channels();
-    for (std::size_t k = 0; k < channels.size(); ++k) {
+    const auto m = static_cast<std::int64_t>(channels.size());
+    drag_.resize(channels.size());
+#pragma omp parallel for schedule(static) if (m >= threshold)
+    for (std::int64_t q = 0; q < m; ++q) {
+        const auto k = static_cast<std::size_t>(q);
         const FlowChannel& c = channels[k];
-        if (c.plus_side == c.minus_side)
+        drag_[k] = 0.0;
+        if (c.plus_side == c.minus_side || sealed_side(c.plus_side) || sealed_side(c.minus_side))
+            continue; // no flow, no drag
+        drag_[k] =
+            0.5 * aperture_[k] * (side_pressure(c.plus_side) - side_pressure(c.minus_side)) * t;
+    }
+    for (std::size_t k = 0; k < channels.size(); ++k) {
+        const double f = drag_[k];
+        if (f == 0.0)
             continue;
-        const bool sealed = [&] {
-            for (const std::int32_t side : {c.plus_side, c.minus_side})
-                if (!is_domain(side) &&
-                    parameters_.boundaries[static_cast<std::size_t>(boundary_side(side))].kind ==
-                        FluidBoundaryKind::no_flow)
-                    return true;
-            return false;
-        }();
-        if (sealed)
-            continue;
-        const double dp = side_pressure(c.plus_side) - side_pressure(c.minus_side);
-        if (dp == 0.0)
-            continue;
+        const FlowChannel& c = channels[k];
         const Vec2 delta = particles.position[at(c.j)] - particles.position[at(c.i)];
-        const Vec2 n = delta / norm(delta);
-        const Vec2 s = perp(n);
-        const double f = 0.5 * aperture_[k] * dp * t; // (w / 2) (P+ - P-) t
+        const Vec2 s = perp(delta / norm(delta));
         fluid_force_[at(c.i)] -= f * s;
         fluid_force_[at(c.j)] -= f * s;
         fluid_moment_[at(c.i)] -= particles.radius[at(c.i)] * f;
@@ -303,13 +332,32 @@ void FluidCoupling::compute_forces(const Particles& particles) {
     }
 }
 
+bool FluidCoupling::sealed_side(std::int32_t side) const {
+    return !is_domain(side) &&
+           parameters_.boundaries[static_cast<std::size_t>(boundary_side(side))].kind ==
+               FluidBoundaryKind::no_flow;
+}
+
 void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& contacts, double dt) {
     if (!enabled_)
         return;
-    if (collect_adjoining(particles, bonds, contacts))
+    FluidStageTimes& times = statistics_.times;
+    auto clock = std::chrono::steady_clock::now();
+    const auto lap = [&clock](double& into) {
+        const auto now = std::chrono::steady_clock::now();
+        into += std::chrono::duration<double>(now - clock).count();
+        clock = now;
+    };
+    const bool changed = collect_adjoining(particles, bonds, contacts);
+    lap(times.adjacency);
+    if (changed) {
         change_topology(particles);
+        lap(times.topology);
+    }
     update_apparent_volumes(particles.position);
+    lap(times.volumes);
     evaluate_apertures(particles, bonds, contacts);
+    lap(times.apertures);
     const Injection injection{injection_rate_ != 0.0 ? network_.borehole_domain() : -1,
                               injection_rate_};
     side_inflow_rate_ = {};
@@ -331,7 +379,9 @@ void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& con
             statistics_.max_explicit_stable_dt_ratio =
                 std::max(statistics_.max_explicit_stable_dt_ratio, dt / bound);
     }
+    lap(times.solve);
     compute_forces(particles);
+    lap(times.forces);
     last_dt_ = dt;
     time_ += dt;
     ++statistics_.steps;

@@ -35,6 +35,9 @@ struct FluidParameters {
     double separation_limit = 0.25e-3; // m
     FluidBoundaries boundaries{};      // per side: no_flow or fixed_pressure
     PressureSolverOptions solver;
+    // Loops over fewer items run on one thread (as MechanicsParameters); results
+    // never depend on it.
+    std::int64_t parallel_min_items = 1024;
 };
 
 // Where the pair of one channel is held: bonds()[index] or contacts()[index].
@@ -62,8 +65,21 @@ struct FluidState {
     std::int64_t steps = 0;
 };
 
+// Wall-clock seconds spent in each part of the stage, cumulative since start() (the
+// per-stage breakdown of the benchmarks; a few clock reads per step).
+struct FluidStageTimes {
+    double adjacency = 0.0; // flags and the adjoining list
+    double topology = 0.0;  // rebuilds, transfers and solver patterns on changes
+    double volumes = 0.0;   // polygon areas and the inventory update
+    double apertures = 0.0; // E15, E16, E14
+    double solve = 0.0;     // the pressure update and the side flows
+    double forces = 0.0;    // E19, E20
+    double total() const { return adjacency + topology + volumes + apertures + solve + forces; }
+};
+
 // Counters of what the stage did, cumulative since start().
 struct FluidStageStatistics {
+    FluidStageTimes times;
     std::int64_t steps = 0;
     std::int64_t topology_changes = 0;
     double max_explicit_stable_dt_ratio = 0.0; // max over steps of dt / explicit bound
@@ -133,6 +149,7 @@ class FluidCoupling {
                             const Contacts& contacts);
     void compute_forces(const Particles& particles);
     double side_pressure(std::int32_t side) const;
+    bool sealed_side(std::int32_t side) const; // a specimen side with no_flow
 
     FluidParameters parameters_;
     bool enabled_ = false;
@@ -155,6 +172,9 @@ class FluidCoupling {
     std::vector<Vec2> network_position_;      // the positions it was built at
     std::vector<ParticlePair> pairs_;         // this step's adjoining pairs
     std::vector<ChannelSource> sources_;
+    std::vector<double> pair_distance_; // centre distance of each adjoining pair, this step
+    std::vector<double> bond_distance_, contact_distance_; // per record, this step
+    std::vector<double> drag_;                // E20 force magnitude (w/2)(P+ - P-) t per channel
     std::vector<std::int32_t> corner_domain_; // the domain of each corner of network_
     std::vector<int> node_a_, node_b_;
     std::vector<double> normal_force_, opening_, radius_i_, radius_j_;

@@ -32,7 +32,14 @@ struct JacobiCgResult {
 // positive definite A, starting from the guess in x. Stops when every row's Jacobi
 // correction is small, max_i |(b - A x)_i / A_ii| <= tolerance max_i |x_i|, or after
 // max_iterations. Allocation-free.
+//
+// With `active_rows` (increasing row indices) only those rows are solved: the other
+// rows must be decoupled from them (zero entries between the two sets) and keep their
+// x. The result on the active rows is bit-identical to the full solve of a system whose
+// other rows are identity rows with a zero right-hand side and x = 0 (they add exact
+// zeros to every sum), at a cost proportional to the active rows.
 JacobiCgResult solve_jacobi_cg(const CscView& a, std::span<const double> b, std::span<double> x,
-                               JacobiCgWorkspace& work, double tolerance, int max_iterations);
+                               JacobiCgWorkspace& work, double tolerance, int max_iterations,
+                               std::span<const int> active_rows = {});
 
 } // namespace hfdem

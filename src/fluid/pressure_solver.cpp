@@ -111,6 +111,7 @@ struct PressureSolver::Linear {
     std::vector<double> sat_rhs;  // excess + dt sum_(fixed sides) C P_side
     Eigen::VectorXd eigen_rhs, eigen_x;
     JacobiCgWorkspace cg;
+    std::vector<int> active_rows; // the saturated domains of the current pass, increasing
 };
 
 PressureSolver::PressureSolver(PressureSolverOptions options)
@@ -207,6 +208,7 @@ void PressureSolver::set_topology(const DomainGraph& graph) {
     was_saturated_.assign(m, 0);
     channel_volume_.assign(channels, 0.0);
     lin.rhs.assign(m, 0.0);
+    lin.active_rows.reserve(m);
     lin.x.assign(m, 0.0);
     lin.excess.assign(m, 0.0);
     lin.sat_diag.assign(m, 0.0);
@@ -290,8 +292,11 @@ void PressureSolver::solve_linear(FluidStepReport& report) {
     if (options_.linear_solver == FluidLinearSolver::conjugate_gradient) {
         const CscView view{domain_count_, lin.matrix.outerIndexPtr(), lin.matrix.innerIndexPtr(),
                            lin.matrix.valuePtr(), slot_diag_.data()};
-        const JacobiCgResult r = solve_jacobi_cg(view, lin.rhs, lin.x, lin.cg,
-                                                 options_.cg_tolerance, options_.cg_max_iterations);
+        // Only the saturated rows: the others are identity rows at 0 Pa (bit-identical
+        // to the full solve, at a cost proportional to the saturated domains).
+        const JacobiCgResult r =
+            solve_jacobi_cg(view, lin.rhs, lin.x, lin.cg, options_.cg_tolerance,
+                            options_.cg_max_iterations, lin.active_rows);
         report.cg_iterations += r.iterations;
         if (r.converged) {
             return;
@@ -342,8 +347,11 @@ void PressureSolver::solve_implicit(const DomainInventory& inventory,
     double* value = lin.matrix.valuePtr();
     report.active_set_converged = false;
     for (int pass = 0; pass < options_.max_active_set_iterations; ++pass) {
+        lin.active_rows.clear();
         for (std::size_t d = 0; d < n; ++d) {
             const bool sat = active_[d] != 0;
+            if (sat)
+                lin.active_rows.push_back(static_cast<int>(d));
             value[slot_diag_[d]] = sat ? lin.sat_diag[d] : 1.0;
             lin.rhs[d] = sat ? lin.sat_rhs[d] : 0.0;
             if (!sat) {

@@ -3,6 +3,7 @@
 // whose results follow by hand.
 
 #include "../support/domain_graph_builders.hpp"
+#include "fluid/jacobi_cg.hpp"
 #include "fluid/pressure_solver.hpp"
 
 #include <cmath>
@@ -394,4 +395,44 @@ TEST(PressureSolver, RejectsBadInput) {
     EXPECT_THROW(solver.step(inv, c, sealed, {2, 1.0}, 1.0, balance), std::invalid_argument);
     DomainInventory three = saturated({1e-6, 1e-6, 1e-6}, {0.0, 0.0, 0.0});
     EXPECT_THROW(solver.step(three, c, sealed, {}, 1.0, balance), std::invalid_argument);
+}
+
+TEST(JacobiCg, ActiveRowsGiveTheFullSolveBitForBit) {
+    // A chain of 8 unknowns; rows 1, 2, 5 are identity rows with b = 0 and decoupled
+    // (zero entries), as the implicit scheme builds them for unsaturated domains.
+    const int n = 8;
+    const std::vector<bool> active = {true, false, false, true, true, false, true, true};
+    std::vector<int> start{0}, row;
+    std::vector<double> value;
+    std::vector<int> diagonal(n);
+    for (int j = 0; j < n; ++j) {
+        for (int i = std::max(0, j - 1); i <= std::min(n - 1, j + 1); ++i) {
+            const bool coupled =
+                active[static_cast<std::size_t>(i)] && active[static_cast<std::size_t>(j)];
+            if (i == j)
+                diagonal[static_cast<std::size_t>(j)] = static_cast<int>(value.size());
+            row.push_back(i);
+            value.push_back(i == j ? (active[static_cast<std::size_t>(j)] ? 2.5 + 0.1 * j : 1.0)
+                                   : (coupled ? -1.0 : 0.0));
+        }
+        start.push_back(static_cast<int>(row.size()));
+    }
+    std::vector<double> b(n, 0.0);
+    std::vector<int> rows;
+    for (int j = 0; j < n; ++j)
+        if (active[static_cast<std::size_t>(j)]) {
+            b[static_cast<std::size_t>(j)] = 1.0 + 0.37 * j;
+            rows.push_back(j);
+        }
+    const CscView view{n, start.data(), row.data(), value.data(), diagonal.data()};
+    JacobiCgWorkspace full_work, active_work;
+    full_work.resize(n);
+    active_work.resize(n);
+    std::vector<double> x_full(n, 0.0), x_active(n, 0.0);
+    const auto full = solve_jacobi_cg(view, b, x_full, full_work, 1e-14, 100);
+    const auto part = solve_jacobi_cg(view, b, x_active, active_work, 1e-14, 100, rows);
+    EXPECT_TRUE(full.converged);
+    EXPECT_EQ(full.iterations, part.iterations);
+    for (int j = 0; j < n; ++j)
+        EXPECT_EQ(x_full[static_cast<std::size_t>(j)], x_active[static_cast<std::size_t>(j)]) << j;
 }
