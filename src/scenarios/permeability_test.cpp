@@ -3,6 +3,7 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "hfdem/version.hpp"
+#include "io/checkpoint.hpp"
 #include "scenarios/confinement.hpp"
 #include "scenarios/specimen_setup.hpp"
 #include "simulation/numerical_guard.hpp"
@@ -113,6 +114,10 @@ double lattice_estimate(const FluidCoupling& fluid, const Particles& particles) 
 } // namespace
 
 ScenarioResult run_permeability(const CaseConfig& config, const RunOptions& options) {
+    if (options.resume)
+        throw CheckpointError(
+            "the permeability test keeps no checkpoints (its fluid-only phases take minutes, not "
+            "hours): run it again with --overwrite");
     const auto start = std::chrono::steady_clock::now();
     omp_set_num_threads(options.threads);
     Specimen specimen = build_specimen(config, confinement_walls(config));
