@@ -19,11 +19,8 @@
 //   (a) N coupled steps (the injection goes on);
 //   (b) N steps of the same state with the fluid off (state.fluid.enabled = false);
 // fraction = (t_coupled - t_mechanics) / t_coupled, medians of R repeats, 1 and 2
-// threads. Then the parts of one fluid step, re-run here on copies of the coupled
-// state's network, inventory and a solver of the same graph (FluidCoupling keeps no
-// per-part timer; the code mirrors fluid_coupling.cpp), one thread, minimum of 20
-// calls, and what one topology change costs (network rebuild, domain transfer, solver
-// topology).
+// threads, and the fluid stage's own per-part timers (FluidCoupling::statistics().times)
+// of the timed coupled steps: adjacency, topology, volumes, apertures, solve, forces.
 //
 // Prints JSON lines (particle_steps_per_s: particles x steps / median seconds):
 //   {"benchmark": "setup-B", ...}                     the state that is timed
@@ -32,12 +29,9 @@
 //   {"benchmark": "mechanics-B", ...}                 the same state, fluid off
 //   {"benchmark": "stage-fluid-B", "threads": T, "fraction_of_step": F,
 //    "fluid_seconds_per_step": ..., "topology_changes": ..., "max_aperture_m": ...,
-//    "dt_over_explicit_bound": ...}
-//   {"benchmark": "fluid-parts-B", ...}               milliseconds per part
+//    "dt_over_explicit_bound": ..., "parts_ms_per_step": {...}}
 // and likewise for A.
 // Usage: bench_coupled [steps] [repeats] [models]   (models: "BA" (default), "B" or "A")
-#include "fluid/corner_geometry.hpp"
-#include "fluid/domain_transfer.hpp"
 #include "io/case_config.hpp"
 #include "scenarios/specimen_setup.hpp"
 
@@ -302,6 +296,7 @@ std::unique_ptr<Simulation> restored(const Prepared& prep, const SimulationState
 // One timed run: seconds, and what the steps did (neighbour rebuilds, CG iterations).
 struct TimedRun {
     double seconds = 0.0;
+    FluidStageTimes times; // of these steps
     std::int64_t rebuilds = 0;
     std::int64_t cg_iterations = 0;
 };
@@ -310,6 +305,7 @@ TimedRun time_steps(Simulation& sim, std::int64_t steps) {
     sim.run(warm_up_steps);
     TimedRun run;
     const std::int64_t rebuilds = sim.neighbour_rebuilds();
+    const FluidStageTimes before = sim.fluid().statistics().times;
     const auto start = Clock::now();
     for (std::int64_t k = 0; k < steps; ++k) {
         sim.step();
@@ -317,247 +313,11 @@ TimedRun time_steps(Simulation& sim, std::int64_t steps) {
     }
     run.seconds = seconds_since(start);
     run.rebuilds = sim.neighbour_rebuilds() - rebuilds;
+    const FluidStageTimes& after = sim.fluid().statistics().times;
+    run.times = {after.adjacency - before.adjacency, after.topology - before.topology,
+                 after.volumes - before.volumes,     after.apertures - before.apertures,
+                 after.solve - before.solve,         after.forces - before.forces};
     return run;
-}
-
-// Milliseconds per call of f, the minimum over `calls` calls (the least disturbed).
-template <typename F> double min_ms(int calls, F&& f) {
-    double best = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < calls; ++k) {
-        const auto start = Clock::now();
-        f();
-        best = std::min(best, 1e3 * seconds_since(start));
-    }
-    return best;
-}
-
-// The parts of FluidCoupling::step re-run on copies, in the order of the step.
-nlohmann::ordered_json fluid_parts(const std::string& name, const Prepared& prep, int calls) {
-    omp_set_num_threads(1);
-    auto sim_ptr = restored(prep, prep.state);
-    Simulation& sim = *sim_ptr;
-    sim.run(warm_up_steps); // the records hold this step's forces, the fluid its apertures
-    const Particles& P = sim.particles();
-    const FluidCoupling& fluid = sim.fluid();
-    const FluidParameters& par = fluid.parameters();
-    const double t = sim.parameters().rock.thickness;
-    const double dt = sim.time_step();
-    Bonds bonds = sim.bonds();
-    Contacts contacts = sim.contacts();
-
-    // Adjacency: the gap test of every bond and contact record (collect_adjoining).
-    std::vector<ParticlePair> pairs;
-    std::vector<ChannelSource> sources;
-    pairs.reserve(bonds.size() + contacts.size());
-    sources.reserve(bonds.size() + contacts.size());
-    const auto gap = [&](std::int32_t i, std::int32_t j) {
-        return norm(P.position[static_cast<std::size_t>(j)] -
-                    P.position[static_cast<std::size_t>(i)]) -
-               P.radius[static_cast<std::size_t>(i)] - P.radius[static_cast<std::size_t>(j)];
-    };
-    const double limit = par.separation_limit;
-    const double adjacency_ms = min_ms(calls, [&] {
-        pairs.clear();
-        sources.clear();
-        for (std::size_t k = 0; k < bonds.size(); ++k) {
-            Bond& b = bonds[k];
-            const double g = gap(b.i, b.j);
-            b.adjoining = b.intact || g <= 0.0 || (b.adjoining && g < limit);
-            if (b.adjoining) {
-                pairs.emplace_back(b.i, b.j);
-                sources.push_back({static_cast<std::int32_t>(k), false});
-            }
-        }
-        for (std::size_t k = 0; k < contacts.size(); ++k) {
-            Contact& c = contacts[k];
-            const double g = gap(c.i, c.j);
-            c.adjoining = g <= 0.0 || (c.adjoining && g < limit);
-            if (c.adjoining) {
-                pairs.emplace_back(c.i, c.j);
-                sources.push_back({static_cast<std::int32_t>(k), true});
-            }
-        }
-    });
-
-    // V_r: the polygon areas and the inventory update (update_apparent_volumes).
-    FlowNetwork network = fluid.network();
-    const double areas_ms = min_ms(calls, [&] { network.update_areas(P.position); });
-    DomainInventory inventory = fluid.inventory();
-    std::vector<double> volume(inventory.size());
-    const double inventory_ms = min_ms(calls, [&] {
-        for (std::size_t d = 0; d < volume.size(); ++d)
-            volume[d] = network.domains()[d].area * t;
-        inventory.update_apparent_volumes(volume);
-    });
-    inventory = fluid.inventory(); // the solver below starts from the real one
-
-    // Apertures and conductances (evaluate_apertures), from the coupling's sources.
-    const auto src = fluid.channel_sources();
-    const std::size_t m = src.size();
-    std::vector<double> force(m), opening(m), ri(m), rj(m), aperture(m), conductance(m);
-    const double apertures_ms = min_ms(calls, [&] {
-        for (std::size_t k = 0; k < m; ++k) {
-            std::int32_t i = 0, j = 0;
-            double f = 0.0, rest = 0.0;
-            if (src[k].contact) {
-                const Contact& c = sim.contacts()[static_cast<std::size_t>(src[k].index)];
-                i = c.i;
-                j = c.j;
-                f = c.normal_force;
-                rest =
-                    P.radius[static_cast<std::size_t>(i)] + P.radius[static_cast<std::size_t>(j)];
-            } else {
-                const Bond& b = sim.bonds()[static_cast<std::size_t>(src[k].index)];
-                i = b.i;
-                j = b.j;
-                f = b.normal_force;
-                rest = b.intact ? b.rest_distance
-                                : P.radius[static_cast<std::size_t>(i)] +
-                                      P.radius[static_cast<std::size_t>(j)];
-            }
-            force[k] = f;
-            opening[k] = norm(P.position[static_cast<std::size_t>(j)] -
-                              P.position[static_cast<std::size_t>(i)]) -
-                         rest;
-            ri[k] = P.radius[static_cast<std::size_t>(i)];
-            rj[k] = P.radius[static_cast<std::size_t>(j)];
-        }
-        evaluate_channels({force, opening, ri, rj}, par.channel, par.fluid, t, aperture,
-                          conductance);
-    });
-
-    // The pressure solve (a fresh solver on the same graph; each call is one more step).
-    const auto channels = network.channels();
-    std::vector<int> node_a(channels.size()), node_b(channels.size());
-    for (std::size_t k = 0; k < channels.size(); ++k) {
-        int a = channels[k].plus_side, b = channels[k].minus_side;
-        if (!is_domain(a) && !is_domain(b))
-            a = b = 0;
-        node_a[k] = a;
-        node_b[k] = b;
-    }
-    PressureSolver solver(par.solver);
-    const double set_topology_ms = min_ms(3, [&] {
-        solver.set_topology({network.domain_count(), node_a, node_b});
-    });
-    FluidBalance balance = fluid.balance();
-    const Injection injection{network.borehole_domain(), fluid.injection_rate()};
-    std::vector<double> solve_ms;
-    int cg = 0, passes = 0;
-    for (int k = 0; k < calls; ++k) {
-        const auto start = Clock::now();
-        const FluidStepReport report =
-            solver.step(inventory, fluid.conductance(), par.boundaries, injection, dt, balance);
-        solve_ms.push_back(1e3 * seconds_since(start));
-        cg += report.cg_iterations;
-        passes += report.active_set_iterations;
-    }
-
-    // E19 and E20 (compute_forces), on the coupling's network and pressures.
-    std::vector<std::int32_t> corner_domain(network.corners().size());
-    for (std::int32_t d = 0; d < network.domain_count(); ++d) {
-        const FlowDomain& dom = network.domains()[static_cast<std::size_t>(d)];
-        std::fill(corner_domain.begin() + dom.corner_begin, corner_domain.begin() + dom.corner_end,
-                  d);
-    }
-    std::vector<Vec2> fluid_force(P.size());
-    std::vector<double> fluid_moment(P.size());
-    const auto& pressure = fluid.inventory().pressure;
-    const auto side_pressure = [&](std::int32_t side) {
-        if (is_domain(side))
-            return pressure[static_cast<std::size_t>(side)];
-        const FluidBoundary& b = par.boundaries[static_cast<std::size_t>(boundary_side(side))];
-        return b.kind == FluidBoundaryKind::fixed_pressure ? b.pressure : 0.0;
-    };
-    const auto corners = network.corners();
-    const double forces_ms = min_ms(calls, [&] {
-        std::fill(fluid_force.begin(), fluid_force.end(), Vec2{});
-        std::fill(fluid_moment.begin(), fluid_moment.end(), 0.0);
-        for (std::size_t p = 0; p < P.size(); ++p) {
-            Vec2 f{};
-            for (const std::int32_t q : network.particle_corners(static_cast<std::int32_t>(p))) {
-                const double pr =
-                    pressure[static_cast<std::size_t>(corner_domain[static_cast<std::size_t>(q)])];
-                if (pr == 0.0)
-                    continue;
-                const CornerDirections e =
-                    corner_directions(corners[static_cast<std::size_t>(q)], P.position);
-                f += (pr * P.radius[p] * t) * arc_pressure_direction(e.e_a, e.e_b);
-            }
-            fluid_force[p] = f;
-        }
-        const auto aperture_now = fluid.aperture();
-        for (std::size_t k = 0; k < channels.size(); ++k) {
-            const FlowChannel& c = channels[k];
-            if (c.plus_side == c.minus_side)
-                continue;
-            const double dp = side_pressure(c.plus_side) - side_pressure(c.minus_side);
-            if (dp == 0.0)
-                continue;
-            const Vec2 delta = P.position[static_cast<std::size_t>(c.j)] -
-                               P.position[static_cast<std::size_t>(c.i)];
-            const Vec2 s = perp(delta / norm(delta));
-            const double f = 0.5 * aperture_now[k] * dp * t;
-            fluid_force[static_cast<std::size_t>(c.i)] -= f * s;
-            fluid_force[static_cast<std::size_t>(c.j)] -= f * s;
-            fluid_moment[static_cast<std::size_t>(c.i)] -=
-                P.radius[static_cast<std::size_t>(c.i)] * f;
-            fluid_moment[static_cast<std::size_t>(c.j)] +=
-                P.radius[static_cast<std::size_t>(c.j)] * f;
-        }
-    });
-
-    // A topology change: the network's pairs less one crack channel (a broken bond, as
-    // when its gap passes g_s), the network rebuilt and the old -> new domain transfer
-    // computed (change_topology; set_topology above is its third part).
-    const FluidState fs = fluid.state();
-    std::vector<ParticlePair> changed_pairs = fs.network_pairs;
-    for (std::size_t k = 0; k < src.size(); ++k)
-        if (!src[k].contact && !sim.bonds()[static_cast<std::size_t>(src[k].index)].intact) {
-            changed_pairs.erase(changed_pairs.begin() + static_cast<std::ptrdiff_t>(k));
-            break;
-        }
-    FlowNetwork next;
-    const FlowNetworkInput input{P.position,       P.radius, changed_pairs,
-                                 fs.borehole_ring, fs.width, fs.height};
-    const int few = std::max(1, calls / 4);
-    const double rebuild_ms = min_ms(few, [&] { next.rebuild(input); });
-    DomainTransfer transfer;
-    const double transfer_ms = min_ms(few, [&] { transfer.compute(network, next, P.position); });
-
-    // One whole fluid step on the frozen skeleton (the sum of the above), and whole
-    // steps with and without the fluid: the least disturbed estimate of the fraction.
-    const double fluid_only_ms = min_ms(calls, [&] { sim.step_fluid_only(dt); });
-    const double coupled_ms = min_ms(calls, [&] { sim.step(); });
-    SimulationState dry = prep.state;
-    dry.fluid.enabled = false;
-    auto plain = restored(prep, dry);
-    plain->run(warm_up_steps);
-    const double mechanics_ms = min_ms(calls, [&] { plain->step(); });
-
-    nlohmann::ordered_json line;
-    line["benchmark"] = "fluid-parts-" + name;
-    line["threads"] = 1;
-    line["calls"] = calls;
-    line["adjacency_ms"] = adjacency_ms;
-    line["update_areas_ms"] = areas_ms;
-    line["inventory_update_ms"] = inventory_ms;
-    line["apertures_ms"] = apertures_ms;
-    line["solver_min_ms"] = *std::min_element(solve_ms.begin(), solve_ms.end());
-    line["solver_median_ms"] = median(solve_ms);
-    line["cg_iterations_per_solve"] = static_cast<double>(cg) / calls;
-    line["active_set_passes_per_solve"] = static_cast<double>(passes) / calls;
-    line["forces_ms"] = forces_ms;
-    line["topology_change_rebuild_ms"] = rebuild_ms;
-    line["topology_change_transfer_ms"] = transfer_ms;
-    line["topology_change_set_topology_ms"] = set_topology_ms;
-    line["fluid_step_frozen_ms"] = fluid_only_ms;
-    line["coupled_step_ms"] = coupled_ms;
-    line["mechanics_step_ms"] = mechanics_ms;
-    line["fraction_of_step_from_minima"] = (coupled_ms - mechanics_ms) / coupled_ms;
-    line["domains"] = network.domain_count();
-    line["channels"] = channels.size();
-    return line;
 }
 
 void run_model(const Model& m, std::int64_t steps, int repeats) {
@@ -616,9 +376,16 @@ void run_model(const Model& m, std::int64_t steps, int repeats) {
         line["cg_iterations_per_step"] =
             static_cast<double>(wet_run.cg_iterations) / static_cast<double>(steps);
         line["borehole_pressure_pa"] = after.borehole_pressure;
+        // The stage's own timers, of the last repeat.
+        const FluidStageTimes& t = wet_run.times;
+        const double per_step = 1e3 / static_cast<double>(steps);
+        line["fluid_stage_ms_per_step_timed"] = t.total() * per_step;
+        line["parts_ms_per_step"] = {
+            {"adjacency", t.adjacency * per_step}, {"topology", t.topology * per_step},
+            {"volumes", t.volumes * per_step},     {"apertures", t.apertures * per_step},
+            {"solve", t.solve * per_step},         {"forces", t.forces * per_step}};
         std::cout << line.dump() << std::endl;
     }
-    std::cout << fluid_parts(m.name, prep, 20).dump() << std::endl;
 }
 
 } // namespace

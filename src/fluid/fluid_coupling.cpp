@@ -1,7 +1,6 @@
 #include "fluid/fluid_coupling.hpp"
 
 #include "core/error.hpp"
-#include "fluid/corner_geometry.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -125,18 +124,6 @@ void FluidCoupling::rebuild_network(std::span<const Vec2> position,
     network_.rebuild({position, radius, pairs_, borehole_ring_, width_, height_});
     network_pairs_ = pairs_;
     network_position_.assign(position.begin(), position.end());
-    index_corner_domains();
-}
-
-void FluidCoupling::index_corner_domains() {
-    // The corners of the top-level outer walks follow all domain corners: they border
-    // the outside, which pushes on nothing (-1).
-    corner_domain_.assign(network_.corners().size(), -1);
-    for (std::int32_t d = 0; d < network_.domain_count(); ++d) {
-        const FlowDomain& domain = network_.domains()[at(d)];
-        std::fill(corner_domain_.begin() + domain.corner_begin,
-                  corner_domain_.begin() + domain.corner_end, d);
-    }
 }
 
 void FluidCoupling::change_topology(const Particles& particles) {
@@ -193,7 +180,6 @@ void FluidCoupling::change_topology(const Particles& particles) {
     inventory_ = std::move(next);
     network_pairs_ = pairs_;
     network_position_.assign(position.begin(), position.end());
-    index_corner_domains();
     set_solver_topology();
     ++statistics_.topology_changes;
 }
@@ -280,55 +266,52 @@ double FluidCoupling::side_pressure(std::int32_t side) const {
     return b.kind == FluidBoundaryKind::fixed_pressure ? b.pressure : 0.0;
 }
 
+// E19 and E20 channel by channel. For a channel (i, j), n = (x_j - x_i)/d, s = z x n,
+// the corner formula of E19 summed over a particle's corners regroups exactly by
+// channel: the half-edge i -> j is e_a of the corner of the domain on its left (+s)
+// and e_b of the corner of the domain on its right, so channel k adds
+// P+ r_i t R(n) - P- r_i t R(n) = -(P+ - P-) r_i t s to particle i, and the same with
+// r_j to particle j (R(x, y) = (y, -x) = -s for n). The outside pushes on nothing, so
+// a side reservoir counts 0 there. E20 adds -(w/2)(P+ - P-) t s to both, with the
+// reservoir's pressure and no drag at a sealed side, and the moments -r_i f, +r_j f.
+// The tests check the regrouping against E19 summed over the corners.
 void FluidCoupling::compute_forces(const Particles& particles) {
     const double t = thickness_;
-    const auto corners = network_.corners();
-    const std::int64_t threshold = parameters_.parallel_min_items;
-    // E19, gathered per particle in corner order (deterministic for any thread count).
-    const auto n = static_cast<std::int64_t>(particles.size());
-#pragma omp parallel for schedule(static) if (n >= threshold)
-    for (std::int64_t q = 0; q < n; ++q) {
-        const auto p = static_cast<std::size_t>(q);
-        Vec2 f{};
-        for (const std::int32_t c : network_.particle_corners(static_cast<std::int32_t>(p))) {
-            const std::int32_t domain = corner_domain_[at(c)];
-            if (domain < 0)
-                continue;
-            const double pressure = inventory_.pressure[at(domain)];
-            if (pressure == 0.0)
-                continue;
-            const CornerDirections e = corner_directions(corners[at(c)], particles.position);
-            f += (pressure * particles.radius[p] * t) * arc_pressure_direction(e.e_a, e.e_b);
-        }
-        fluid_force_[p] = f;
-        fluid_moment_[p] = 0.0;
-    }
-    // E20: the drag of the channel flow on both walls, (w/2)(P+ - P-) t per channel (in
-    // parallel), then added to the particles in channel order.
     const auto channels = network_.channels();
     const auto m = static_cast<std::int64_t>(channels.size());
-    drag_.resize(channels.size());
-#pragma omp parallel for schedule(static) if (m >= threshold)
+    channel_push_.resize(channels.size());
+    const auto domain_pressure = [&](std::int32_t side) {
+        return is_domain(side) ? inventory_.pressure[at(side)] : 0.0;
+    };
+#pragma omp parallel for schedule(static) if (m >= parameters_.parallel_min_items)
     for (std::int64_t q = 0; q < m; ++q) {
         const auto k = static_cast<std::size_t>(q);
         const FlowChannel& c = channels[k];
-        drag_[k] = 0.0;
-        if (c.plus_side == c.minus_side || sealed_side(c.plus_side) || sealed_side(c.minus_side))
-            continue; // no flow, no drag
-        drag_[k] =
-            0.5 * aperture_[k] * (side_pressure(c.plus_side) - side_pressure(c.minus_side)) * t;
+        ChannelPush& push = channel_push_[k];
+        push = {};
+        if (c.plus_side == c.minus_side)
+            continue; // the same face on both sides: no net pressure, no flow
+        push.arc = (domain_pressure(c.plus_side) - domain_pressure(c.minus_side)) * t;
+        if (!sealed_side(c.plus_side) && !sealed_side(c.minus_side))
+            push.drag =
+                0.5 * aperture_[k] * (side_pressure(c.plus_side) - side_pressure(c.minus_side)) * t;
+        if (push.arc == 0.0 && push.drag == 0.0)
+            continue;
+        const Vec2 delta = particles.position[at(c.j)] - particles.position[at(c.i)];
+        push.s = perp(delta / norm(delta));
     }
+    std::fill(fluid_force_.begin(), fluid_force_.end(), Vec2{});
+    std::fill(fluid_moment_.begin(), fluid_moment_.end(), 0.0);
     for (std::size_t k = 0; k < channels.size(); ++k) {
-        const double f = drag_[k];
-        if (f == 0.0)
+        const ChannelPush& push = channel_push_[k];
+        if (push.arc == 0.0 && push.drag == 0.0)
             continue;
         const FlowChannel& c = channels[k];
-        const Vec2 delta = particles.position[at(c.j)] - particles.position[at(c.i)];
-        const Vec2 s = perp(delta / norm(delta));
-        fluid_force_[at(c.i)] -= f * s;
-        fluid_force_[at(c.j)] -= f * s;
-        fluid_moment_[at(c.i)] -= particles.radius[at(c.i)] * f;
-        fluid_moment_[at(c.j)] += particles.radius[at(c.j)] * f;
+        const double ri = particles.radius[at(c.i)], rj = particles.radius[at(c.j)];
+        fluid_force_[at(c.i)] -= (ri * push.arc + push.drag) * push.s;
+        fluid_force_[at(c.j)] -= (rj * push.arc + push.drag) * push.s;
+        fluid_moment_[at(c.i)] -= ri * push.drag;
+        fluid_moment_[at(c.j)] += rj * push.drag;
     }
 }
 

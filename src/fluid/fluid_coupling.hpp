@@ -141,7 +141,6 @@ class FluidCoupling {
     // adjoining set differs from the network's.
     bool collect_adjoining(const Particles& particles, Bonds& bonds, Contacts& contacts);
     void rebuild_network(std::span<const Vec2> position, std::span<const double> radius);
-    void index_corner_domains();
     void change_topology(const Particles& particles);
     void set_solver_topology();
     void update_apparent_volumes(std::span<const Vec2> position);
@@ -174,8 +173,14 @@ class FluidCoupling {
     std::vector<ChannelSource> sources_;
     std::vector<double> pair_distance_; // centre distance of each adjoining pair, this step
     std::vector<double> bond_distance_, contact_distance_; // per record, this step
-    std::vector<double> drag_;                // E20 force magnitude (w/2)(P+ - P-) t per channel
-    std::vector<std::int32_t> corner_domain_; // the domain of each corner of network_
+    // Per channel: E19's (P+ - P-) t (domain pressures, the outside at 0), E20's
+    // (w/2)(P+ - P-) t and s: the forces are -(r arc + drag) s on both particles.
+    struct ChannelPush {
+        double arc = 0.0;
+        double drag = 0.0;
+        Vec2 s{};
+    };
+    std::vector<ChannelPush> channel_push_;
     std::vector<int> node_a_, node_b_;
     std::vector<double> normal_force_, opening_, radius_i_, radius_j_;
     std::vector<double> aperture_, conductance_;

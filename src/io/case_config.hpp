@@ -78,6 +78,7 @@ struct ConfinementConfig {
     double stress_x = 0.0;           // Pa, on the left and right walls
     double stress_y = 0.0;           // Pa, on the bottom and top walls
     std::int64_t ramp_steps = 20000; // the servo targets rise linearly over this many steps
+    double max_wall_speed = 0.1;     // m/s: the servo walls move no faster while confining
     double kinetic_fraction = 1e-3;  // equilibrium: kinetic energy below this x wall work...
     double tolerance = 0.01;         // ... and every wall within this fraction of its target...
     std::int64_t check_steps = 500;  // ... at this many consecutive checks this far apart

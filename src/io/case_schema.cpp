@@ -193,6 +193,7 @@ constexpr Unit per_s{"1/s", 1.0};
 constexpr Unit s{"s", 1.0};
 constexpr Unit steps{"steps", 1.0};
 constexpr Unit pa_s{"Pa s", 1.0};
+constexpr Unit m_per_s{"m/s", 1.0};
 } // namespace units
 
 struct Range {
@@ -821,6 +822,12 @@ CaseSchema make_schema() {
         "The servo targets rise linearly from 0 over this many steps (a slow approach "
         "excites little ringing of the specimen).",
         [](auto& c) -> auto& { return c.confinement.ramp_steps; }));
+    k.push_back(real(
+        "confinement.max_wall_speed_m_s", units::m_per_s, positive(), optional_key(),
+        "The servo walls move no faster than this while confining: a wall that closes on the "
+        "specimen faster sends a stress wave of about rho c v into it (2.6 MPa at 0.2 m/s in "
+        "granite) and can break the edge bonds.",
+        [](auto& c) -> auto& { return c.confinement.max_wall_speed; }));
     k.push_back(real(
         "confinement.kinetic_fraction", none, {gt(0.0), lt(1.0)}, optional_key(),
         "Equilibrium: the kinetic energy below this fraction of the work the walls did on the "

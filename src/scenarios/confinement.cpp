@@ -30,6 +30,18 @@ ConfinementOutcome confine_specimen(Simulation& simulation, const ConfinementCon
         return side == WallSide::left || side == WallSide::right ? config.stress_x
                                                                  : config.stress_y;
     };
+    // A slow approach: the wall speed capped at max_wall_speed (the case's servo limit
+    // is restored at the end, also when this throws).
+    const ServoParameters case_servo = simulation.parameters().servo;
+    ServoParameters approach = case_servo;
+    approach.max_step =
+        std::min(case_servo.max_step, config.max_wall_speed * simulation.time_step());
+    simulation.set_servo_parameters(approach);
+    struct Restore {
+        Simulation& sim;
+        ServoParameters servo;
+        ~Restore() { sim.set_servo_parameters(servo); }
+    } restore{simulation, case_servo};
     std::int64_t in_a_row = 0;
     while (outcome.steps < config.max_steps) {
         // The targets rise linearly over ramp_steps, updated every 100 steps.

@@ -84,6 +84,9 @@ class Simulation {
     const std::vector<PairForce>& contact_forces() const { return contact_forces_; }
     const std::vector<PairForce>& wall_contact_forces() const { return wall_contact_forces_; }
     const MechanicsParameters& parameters() const { return parameters_; }
+    // The servo's limits may change between phases of a run (a slow approach while
+    // confining, the case's limits afterwards); nothing else of the parameters may.
+    void set_servo_parameters(const ServoParameters& servo) { parameters_.servo = servo; }
 
     double time() const { return time_; }
     std::int64_t step_count() const { return step_; }
