@@ -1,4 +1,5 @@
 // The output-directory rules (io/output_directory.hpp) and atomic writes.
+#include "../support/scratch_directory.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output_directory.hpp"
@@ -16,11 +17,7 @@ using namespace hfdem;
 
 namespace {
 fs::path scratch(const std::string& name) {
-    const fs::path dir =
-        fs::temp_directory_path() / ("hfdem-outdir-" + std::to_string(::getpid()) + "-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return hfdem::test::scratch_directory("outdir", name);
 }
 
 void touch(const fs::path& path) {

@@ -2,6 +2,7 @@
 // the files of an uninterrupted run, byte for byte; damaged or foreign checkpoints are
 // refused; 1 and 2 threads, and two runs, give the same files.
 #include "../support/run_hfdem.hpp"
+#include "../support/scratch_directory.hpp"
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output_directory.hpp"
@@ -59,10 +60,7 @@ using hfdem::test::Outcome;
 using hfdem::test::run_hfdem;
 
 fs::path scratch(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("hfdem-checkpoint-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return hfdem::test::scratch_directory("checkpoint", name);
 }
 
 std::string read(const fs::path& path) {

@@ -1,5 +1,6 @@
 // The command line as a user meets it: exit codes, messages, files written.
 #include "../support/run_hfdem.hpp"
+#include "../support/scratch_directory.hpp"
 #include "../support/tiny_cases.hpp"
 
 #include <cstdio>
@@ -18,10 +19,7 @@ using hfdem::test::Outcome;
 using hfdem::test::run_hfdem;
 
 fs::path scratch(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("hfdem-cli-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return hfdem::test::scratch_directory("cli", name);
 }
 
 void write(const fs::path& path, const std::string& text) {

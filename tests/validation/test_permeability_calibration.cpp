@@ -1,6 +1,7 @@
 // Calibrating w0 against a target permeability (docs/calibration-tests.md, "Calibrating
 // w0"): the iteration, and `hfdem calibrate permeability` as a user meets it.
 #include "../support/run_hfdem.hpp"
+#include "../support/scratch_directory.hpp"
 #include "../support/tiny_cases.hpp"
 #include "core/error.hpp"
 #include "io/case_config.hpp"
@@ -49,10 +50,7 @@ settle_max_steps = 0
 )";
 
 fs::path scratch(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("hfdem-calibrate-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return hfdem::test::scratch_directory("calibrate", name);
 }
 
 void write(const fs::path& path, const std::string& text) {

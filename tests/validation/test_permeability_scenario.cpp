@@ -3,6 +3,7 @@
 // hold, and the case loader's rule on the side pressures.
 
 #include "../support/run_hfdem.hpp"
+#include "../support/scratch_directory.hpp"
 #include "../support/vtk_reader.hpp"
 
 #include <algorithm>
@@ -52,11 +53,7 @@ constexpr double p_in = 0.2e6, p_out = 0.1e6;
 constexpr double width = 40e-3, height = 20e-3;
 
 fs::path scratch(const std::string& name) {
-    fs::path dir =
-        fs::temp_directory_path() / ("hfdem-permeability-" + name + "-" + std::to_string(getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return hfdem::test::scratch_directory("permeability", name);
 }
 
 std::string read(const fs::path& path) {
