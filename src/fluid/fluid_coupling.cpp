@@ -16,10 +16,15 @@ std::size_t at(std::int32_t i) {
     return static_cast<std::size_t>(i);
 }
 
-// Spec section 8: adjoining when bonded or touching; stays so while the gap is below
-// g_s; once past g_s only contact makes it adjoin again.
-bool adjoins(bool bonded, bool was_adjoining, double gap, double separation_limit) {
-    return bonded || gap <= 0.0 || (was_adjoining && gap < separation_limit);
+// Spec section 8: adjoining when bonded or touching (gap <= 0); stays so while the gap
+// is below g_s; once past g_s only contact makes it adjoin again. In squared distances
+// (an intact bond needs none).
+bool adjoins(bool bonded, bool was_adjoining, double distance_squared, double reach,
+             double separation_limit) {
+    if (bonded || distance_squared <= reach * reach)
+        return true;
+    const double stay = reach + separation_limit;
+    return was_adjoining && distance_squared < stay * stay;
 }
 
 } // namespace
@@ -79,42 +84,40 @@ bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds,
     const double limit = parameters_.separation_limit;
     const auto bond_count = static_cast<std::int64_t>(bonds.size());
     const auto contact_count = static_cast<std::int64_t>(contacts.size());
-    bond_distance_.resize(bonds.size());
-    contact_distance_.resize(contacts.size());
+    const auto distance_squared = [&](std::int32_t i, std::int32_t j) {
+        return norm_squared(particles.position[at(j)] - particles.position[at(i)]);
+    };
     const std::int64_t threshold = parameters_.parallel_min_items;
 #pragma omp parallel if (bond_count + contact_count >= threshold)
     {
 #pragma omp for schedule(static) nowait
         for (std::int64_t k = 0; k < bond_count; ++k) {
             Bond& b = bonds[static_cast<std::size_t>(k)];
-            const double d = norm(particles.position[at(b.j)] - particles.position[at(b.i)]);
-            bond_distance_[static_cast<std::size_t>(k)] = d;
-            b.adjoining = adjoins(b.intact, b.adjoining,
-                                  d - particles.radius[at(b.i)] - particles.radius[at(b.j)], limit);
+            if (b.intact) {
+                b.adjoining = true;
+                continue;
+            }
+            b.adjoining = adjoins(false, b.adjoining, distance_squared(b.i, b.j),
+                                  particles.radius[at(b.i)] + particles.radius[at(b.j)], limit);
         }
 #pragma omp for schedule(static)
         for (std::int64_t k = 0; k < contact_count; ++k) {
             Contact& c = contacts[static_cast<std::size_t>(k)];
-            const double d = norm(particles.position[at(c.j)] - particles.position[at(c.i)]);
-            contact_distance_[static_cast<std::size_t>(k)] = d;
-            c.adjoining = adjoins(false, c.adjoining,
-                                  d - particles.radius[at(c.i)] - particles.radius[at(c.j)], limit);
+            c.adjoining = adjoins(false, c.adjoining, distance_squared(c.i, c.j),
+                                  particles.radius[at(c.i)] + particles.radius[at(c.j)], limit);
         }
     }
     pairs_.clear();
     sources_.clear();
-    pair_distance_.clear();
     for (std::size_t k = 0; k < bonds.size(); ++k)
         if (bonds[k].adjoining) {
             pairs_.emplace_back(bonds[k].i, bonds[k].j);
             sources_.push_back({static_cast<std::int32_t>(k), false});
-            pair_distance_.push_back(bond_distance_[k]);
         }
     for (std::size_t k = 0; k < contacts.size(); ++k)
         if (contacts[k].adjoining) {
             pairs_.emplace_back(contacts[k].i, contacts[k].j);
             sources_.push_back({static_cast<std::int32_t>(k), true});
-            pair_distance_.push_back(contact_distance_[k]);
         }
     return pairs_ != network_pairs_;
 }
@@ -251,7 +254,9 @@ void FluidCoupling::evaluate_apertures(const Particles& particles, const Bonds& 
             rest = b.intact ? b.rest_distance : particles.radius[at(i)] + particles.radius[at(j)];
         }
         normal_force_[k] = force;
-        opening_[k] = pair_distance_[k] - rest;
+        // E15 (F > 0) does not use the opening: the distance only where E16 applies.
+        opening_[k] =
+            force > 0.0 ? 0.0 : norm(particles.position[at(j)] - particles.position[at(i)]) - rest;
         radius_i_[k] = particles.radius[at(i)];
         radius_j_[k] = particles.radius[at(j)];
     }

@@ -171,8 +171,6 @@ class FluidCoupling {
     std::vector<Vec2> network_position_;      // the positions it was built at
     std::vector<ParticlePair> pairs_;         // this step's adjoining pairs
     std::vector<ChannelSource> sources_;
-    std::vector<double> pair_distance_; // centre distance of each adjoining pair, this step
-    std::vector<double> bond_distance_, contact_distance_; // per record, this step
     // Per channel: E19's (P+ - P-) t (domain pressures, the outside at 0), E20's
     // (w/2)(P+ - P-) t and s: the forces are -(r arc + drag) s on both particles.
     struct ChannelPush {
