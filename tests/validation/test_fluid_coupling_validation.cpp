@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <limits>
+#include <omp.h>
 #include <vector>
 
 using namespace hfdem;
@@ -430,4 +431,36 @@ TEST(FluidCouplingValidation, PermeameterSteadyProfileIsLinear) {
         EXPECT_LE(p, m.p_in + 1e-6 * drop);
     }
     EXPECT_LT(fluid.balance_report().relative_error, 1e-12);
+}
+
+// The coupled step gives the same bits on 1 and 2 threads: every fluid loop is per
+// record, per channel or per particle with a fixed order of sums (the serial-loop
+// threshold set to 1, so that even this small system really is split).
+TEST(FluidCouplingValidation, OneAndTwoThreadsGiveTheSameBits) {
+    CaseConfig config = specimen_case(30e-3, 30e-3, 6e-3);
+    config.numerics.parallel_min_items = 1;
+    const auto run = [&](int threads) {
+        const int saved = omp_get_max_threads();
+        omp_set_num_threads(threads);
+        Specimen specimen = build_specimen(config, {false, false, false, false});
+        Simulation& sim = *specimen.simulation;
+        FluidParameters params =
+            sides(fluid_parameters(config), fixed(0.0), fixed(0.0), sealed, fixed(0.5e6));
+        sim.enable_fluid(params, borehole_ring_particles(specimen.packing), 30e-3, 30e-3);
+        sim.fluid().set_injection_rate(1e-4);
+        sim.run(300);
+        omp_set_num_threads(saved);
+        return sim.state();
+    };
+    const SimulationState one = run(1), two = run(2);
+    ASSERT_EQ(one.particles.size(), two.particles.size());
+    for (std::size_t p = 0; p < one.particles.size(); ++p) {
+        EXPECT_EQ(one.particles.position[p], two.particles.position[p]) << p;
+        EXPECT_EQ(one.particles.force[p], two.particles.force[p]) << p;
+    }
+    EXPECT_EQ(one.fluid.inventory.fluid_volume, two.fluid.inventory.fluid_volume);
+    EXPECT_EQ(one.fluid.inventory.pressure, two.fluid.inventory.pressure);
+    EXPECT_GT(
+        *std::max_element(one.fluid.inventory.pressure.begin(), one.fluid.inventory.pressure.end()),
+        0.0);
 }
