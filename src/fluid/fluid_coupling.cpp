@@ -64,7 +64,7 @@ void FluidCoupling::start(const FluidParameters& parameters, const Particles& pa
             domain_solid_area(network_, hole, particles.position, particles.radius) * thickness_;
         inventory_.make_open_cavity(hole, solid, parameters_.inventory);
     }
-    set_solver_topology();
+    set_solver_topology(particles.radius);
     balance_.start(inventory_);
     fluid_force_.assign(particles.size(), Vec2{});
     fluid_moment_.assign(particles.size(), 0.0);
@@ -183,15 +183,23 @@ void FluidCoupling::change_topology(const Particles& particles) {
     inventory_ = std::move(next);
     network_pairs_ = pairs_;
     network_position_.assign(position.begin(), position.end());
-    set_solver_topology();
+    set_solver_topology(particles.radius);
     ++statistics_.topology_changes;
 }
 
-void FluidCoupling::set_solver_topology() {
+void FluidCoupling::set_solver_topology(std::span<const double> radius) {
     const auto channels = network_.channels();
     node_a_.resize(channels.size());
     node_b_.resize(channels.size());
+    closure_force_.resize(channels.size());
+    conductance_factor_.resize(channels.size());
+    boundary_channels_.clear();
     for (std::size_t k = 0; k < channels.size(); ++k) {
+        // L_p = D (E2, E14), F0 = sigma_0 D t (E15), C = w^3 t / (12 mu L_p) (E14).
+        const double length = channel_length(radius[at(channels[k].i)], radius[at(channels[k].j)]);
+        closure_force_[k] = closure_force(length, thickness_, parameters_.channel.closure_stress);
+        conductance_factor_[k] =
+            channel_conductance(1.0, length, thickness_, parameters_.fluid.viscosity);
         std::int32_t a = channels[k].plus_side, b = channels[k].minus_side;
         if (!is_domain(a) && !is_domain(b)) {
             // The outside on both sides (a chain hanging off the specimen): it carries
@@ -201,12 +209,10 @@ void FluidCoupling::set_solver_topology() {
         }
         node_a_[k] = a;
         node_b_[k] = b;
+        if (!is_domain(a) || !is_domain(b))
+            boundary_channels_.push_back(static_cast<std::int32_t>(k));
     }
     const std::size_t m = channels.size();
-    normal_force_.resize(m);
-    opening_.resize(m);
-    radius_i_.resize(m);
-    radius_j_.resize(m);
     aperture_.resize(m);
     conductance_.resize(m);
     domain_volume_scratch_.resize(inventory_.size());
@@ -253,15 +259,16 @@ void FluidCoupling::evaluate_apertures(const Particles& particles, const Bonds& 
             // record is a contact, zero force at touch.
             rest = b.intact ? b.rest_distance : particles.radius[at(i)] + particles.radius[at(j)];
         }
-        normal_force_[k] = force;
         // E15 (F > 0) does not use the opening: the distance only where E16 applies.
-        opening_[k] =
+        const double opening =
             force > 0.0 ? 0.0 : norm(particles.position[at(j)] - particles.position[at(i)]) - rest;
-        radius_i_[k] = particles.radius[at(i)];
-        radius_j_[k] = particles.radius[at(j)];
+        // E15/E16 and E14 with the channel's F0 and t / (12 mu L_p) fixed at the topology
+        // change (they depend on the radii only): evaluate_channels, one pass.
+        const double w = channel_aperture(force, opening, parameters_.channel.zero_load_aperture,
+                                          closure_force_[k]);
+        aperture_[k] = w;
+        conductance_[k] = w * w * w * conductance_factor_[k];
     }
-    evaluate_channels({normal_force_, opening_, radius_i_, radius_j_}, parameters_.channel,
-                      parameters_.fluid, thickness_, aperture_, conductance_);
 }
 
 double FluidCoupling::side_pressure(std::int32_t side) const {
@@ -353,7 +360,8 @@ void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& con
         statistics_.last_step =
             solver_.step(inventory_, conductance_, parameters_.boundaries, injection, dt, balance_);
         const auto volumes = solver_.channel_volumes();
-        for (std::size_t k = 0; k < volumes.size(); ++k) {
+        for (const std::int32_t channel : boundary_channels_) {
+            const auto k = static_cast<std::size_t>(channel);
             // q from node_a to node_b: into the specimen when it leaves a reservoir.
             if (!is_domain(node_a_[k]))
                 side_inflow_rate_[static_cast<std::size_t>(boundary_side(node_a_[k]))] +=
@@ -432,7 +440,7 @@ void FluidCoupling::restore(const FluidParameters& parameters, const FluidState&
     statistics_ = {};
     statistics_.topology_changes = state.topology_changes;
     statistics_.steps = state.steps;
-    set_solver_topology();
+    set_solver_topology(particles.radius);
     fluid_force_.assign(particles.size(), Vec2{});
     fluid_moment_.assign(particles.size(), 0.0);
 }

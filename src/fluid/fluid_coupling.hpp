@@ -142,7 +142,7 @@ class FluidCoupling {
     bool collect_adjoining(const Particles& particles, Bonds& bonds, Contacts& contacts);
     void rebuild_network(std::span<const Vec2> position, std::span<const double> radius);
     void change_topology(const Particles& particles);
-    void set_solver_topology();
+    void set_solver_topology(std::span<const double> radius);
     void update_apparent_volumes(std::span<const Vec2> position);
     void evaluate_apertures(const Particles& particles, const Bonds& bonds,
                             const Contacts& contacts);
@@ -180,7 +180,9 @@ class FluidCoupling {
     };
     std::vector<ChannelPush> channel_push_;
     std::vector<int> node_a_, node_b_;
-    std::vector<double> normal_force_, opening_, radius_i_, radius_j_;
+    std::vector<double> closure_force_;           // F0 of each channel (E15)
+    std::vector<double> conductance_factor_;      // t / (12 mu L_p): C = w^3 x this (E14)
+    std::vector<std::int32_t> boundary_channels_; // channels with a side reservoir
     std::vector<double> aperture_, conductance_;
     std::vector<double> domain_volume_scratch_;
     std::vector<Vec2> fluid_force_;
