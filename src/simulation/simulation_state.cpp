@@ -118,6 +118,11 @@ void Simulation::restore(const SimulationState& s, const FluidParameters* fluid)
     // Checked before anything is replaced: a refused state leaves the simulation as it was.
     check_particles(s.particles);
     check_records(s);
+    // The fluid part is rebuilt first, into its own object: if it is refused, nothing
+    // has been replaced yet.
+    FluidCoupling restored_fluid;
+    if (s.fluid.enabled)
+        restored_fluid.restore(*fluid, s.fluid, s.particles, parameters_.rock.thickness);
 
     particles_ = s.particles;
     walls_ = s.walls;
@@ -145,9 +150,7 @@ void Simulation::restore(const SimulationState& s, const FluidParameters* fluid)
     bond_incidence_.build(n, bonds_);
     contact_incidence_.build(n, contacts_);
     build_bonded_partners();
-    fluid_ = FluidCoupling{};
-    if (s.fluid.enabled)
-        fluid_.restore(*fluid, s.fluid, particles_, parameters_.rock.thickness);
+    fluid_ = std::move(restored_fluid);
 }
 
 } // namespace hfdem
