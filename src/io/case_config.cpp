@@ -32,6 +32,8 @@ const char* scenario_name(ScenarioKind kind) {
         return "brazilian";
     case ScenarioKind::permeability:
         return "permeability";
+    case ScenarioKind::hydrofrac:
+        return "hydrofrac";
     }
     return "unknown";
 }
@@ -486,6 +488,10 @@ class Loader {
             return s->get();
         }
         case ValueKind::choice: {
+            // A choice between "true" and "false" is a TOML boolean.
+            if (const auto* b = node.as_boolean();
+                b && std::find(key.choices.begin(), key.choices.end(), "true") != key.choices.end())
+                return std::string(b->get() ? "true" : "false");
             const auto* s = node.as_string();
             if (!s)
                 return wrong_type();

@@ -14,11 +14,11 @@
 
 namespace hfdem {
 
-enum class ScenarioKind { ucs, brazilian, permeability };
+enum class ScenarioKind { ucs, brazilian, permeability, hydrofrac };
 const char* scenario_name(ScenarioKind kind);
 // True for the scenarios that switch the fluid on (they read [fluid]).
 constexpr bool scenario_has_fluid(ScenarioKind kind) {
-    return kind == ScenarioKind::permeability;
+    return kind == ScenarioKind::permeability || kind == ScenarioKind::hydrofrac;
 }
 
 // Scenario loading (section 12 tests): platens move at a constant strain rate.
@@ -99,6 +99,20 @@ struct PermeabilityConfig {
     double settle_kinetic_fraction = 0.01;
 };
 
+// The hydraulic fracturing test (spec sections 6 and 10, docs/hydrofrac.md): the
+// borehole is pumped at Q_in = R V_b / K_f until a stop criterion holds.
+struct InjectionConfig {
+    // R, Pa/s: the rate at which the sealed, rigid borehole's pressure would rise.
+    // 1000 MPa/s (1 MPa per ms): 30 MPa take 30 ms, several hundred P-wave transits of
+    // the 200 mm specimen (spec section 13), so the mechanics stay quasi-static.
+    double pressurizing_rate = 1.0e9;
+    // Stop once the borehole pressure, after its peak, has fallen below this x the peak.
+    double stop_pressure_fraction = 0.5;
+    double max_time = 0.1; // s of simulated time since the start of injection; 0: no limit
+    // Stop when a crack lies within one r_max of the specimen's outline.
+    bool stop_at_edge = true;
+};
+
 // Everything a case file says, in SI units (converted once at load).
 struct CaseConfig {
     std::string source_file;
@@ -116,6 +130,7 @@ struct CaseConfig {
     FluidConfig fluid;
     ConfinementConfig confinement;
     PermeabilityConfig permeability;
+    InjectionConfig injection;
 };
 
 // The largest case file the loader reads. A case file is a page of keys (a few KiB);

@@ -194,6 +194,7 @@ constexpr Unit s{"s", 1.0};
 constexpr Unit steps{"steps", 1.0};
 constexpr Unit pa_s{"Pa s", 1.0};
 constexpr Unit m_per_s{"m/s", 1.0};
+constexpr Unit mpa_per_s{"MPa/s", 1e6};
 } // namespace units
 
 struct Range {
@@ -490,6 +491,23 @@ std::vector<ConsistencyRule> make_rules() {
                                     " MPa (inlet on the left)"});
              return out;
          }});
+    rules.push_back(
+        {{"scenario", "specimen.outline", "specimen.borehole_diameter_mm"},
+         "`scenario = \"hydrofrac\"` needs a rectangle with a borehole "
+         "(`specimen.borehole_diameter_mm` > 0).",
+         [](const RuleInput& in) -> std::vector<RuleViolation> {
+             if (in.config.scenario != ScenarioKind::hydrofrac)
+                 return {};
+             const auto& shape = in.config.packing.shape;
+             if (shape.outline != SpecimenShape::Outline::rectangle)
+                 return {{"specimen.outline", "expected \"rectangle\": the hydraulic fracturing "
+                                              "test confines a rectangle between four walls"}};
+             if (!(shape.borehole_diameter > 0.0))
+                 return {{"specimen.borehole_diameter_mm",
+                          "got 0, expected a positive diameter: the hydraulic fracturing test "
+                          "injects into the borehole"}};
+             return {};
+         }});
     return rules;
 }
 
@@ -527,6 +545,9 @@ CaseSchema make_schema() {
         {"permeability", "[permeability]",
          "The permeability test (spec section 12): steady flow from the left to the right "
          "side, k = Q mu W / (H t (P_in - P_out)) (E26)."},
+        {"injection", "[injection]",
+         "Hydraulic fracturing (spec section 10, docs/hydrofrac.md): the borehole is pumped "
+         "at the constant rate Q_in = R V_b / K_f until a stop criterion holds."},
         {"checkpoint", "[checkpoint]",
          "Periodic checkpoints to `OUT/checkpoint.bin`, from which `hfdem run --resume` "
          "continues (docs/long-runs.md). A checkpoint is also written at the end and when the "
@@ -540,11 +561,13 @@ CaseSchema make_schema() {
         "scenario",
         {{scenario_name(ScenarioKind::ucs), ScenarioKind::ucs},
          {scenario_name(ScenarioKind::brazilian), ScenarioKind::brazilian},
-         {scenario_name(ScenarioKind::permeability), ScenarioKind::permeability}},
+         {scenario_name(ScenarioKind::permeability), ScenarioKind::permeability},
+         {scenario_name(ScenarioKind::hydrofrac), ScenarioKind::hydrofrac}},
         required_key(),
         "Which test to run: uniaxial compression between platens, the Brazilian test (a "
-        "disc between two platens), or the permeability test (steady flow across a "
-        "rectangle).",
+        "disc between two platens), the permeability test (steady flow across a "
+        "rectangle), or hydraulic fracturing (injection into the borehole of a confined "
+        "specimen, docs/hydrofrac.md).",
         [](auto& c) -> auto& { return c.scenario; }));
     k.push_back(text(
         "title", optional_key(), "A free label for the case, copied into the outputs.",
@@ -876,6 +899,28 @@ CaseSchema make_schema() {
         "The skeleton has settled once its kinetic energy is below this fraction of its peak "
         "in the coupled phase (checked every 1000 steps).",
         [](auto& c) -> auto& { return c.permeability.settle_kinetic_fraction; }));
+
+    // [injection]
+    k.push_back(real(
+        "injection.pressurizing_rate_mpa_s", units::mpa_per_s, positive(), optional_key(),
+        "R: the borehole is pumped at Q_in = R V_b / K_f (V_b its apparent volume at the start "
+        "of injection), the rate at which a sealed, rigid borehole's pressure would rise by "
+        "R. The default (1 MPa per ms) is quasi-static for the mechanics: 30 MPa take 30 ms, "
+        "hundreds of P-wave transits of a 200 mm specimen (spec section 13).",
+        [](auto& c) -> auto& { return c.injection.pressurizing_rate; }));
+    k.push_back(real(
+        "injection.stop_pressure_fraction", none, {gt(0.0), lt(1.0)}, optional_key(),
+        "Stop once the borehole pressure, after its peak, has fallen below this fraction of "
+        "the peak (checked every output interval).",
+        [](auto& c) -> auto& { return c.injection.stop_pressure_fraction; }));
+    k.push_back(real(
+        "injection.max_time_s", units::s, non_negative(), optional_key(),
+        "Stop after this much simulated time since the start of injection; 0: no limit.",
+        [](auto& c) -> auto& { return c.injection.max_time; }));
+    k.push_back(choice<bool>(
+        "injection.stop_at_edge", {{"true", true}, {"false", false}}, optional_key(),
+        "Stop when a crack lies within one r_max of the specimen's outline (a TOML boolean).",
+        [](auto& c) -> auto& { return c.injection.stop_at_edge; }));
 
     // [checkpoint]
     k.push_back(real(

@@ -1,5 +1,6 @@
 #include "scenarios/run_scenario.hpp"
 
+#include "scenarios/hydrofrac.hpp"
 #include "scenarios/permeability_test.hpp"
 #include "scenarios/platen_test.hpp"
 #include "scenarios/specimen_setup.hpp"
@@ -14,6 +15,8 @@ ScenarioResult run_scenario(const CaseConfig& config, const RunOptions& options)
         return run_brazilian(config, options);
     case ScenarioKind::permeability:
         return run_permeability(config, options);
+    case ScenarioKind::hydrofrac:
+        return run_hydrofrac(config, options);
     }
     return {};
 }

@@ -342,8 +342,8 @@ INSTANTIATE_TEST_SUITE_P(
                 replaced(base_ucs, "scenario = \"ucs\"", "scenario = \"ucs\"\ntitle = 1"), "title",
                 2, "expected a string, got the integer 1"},
         BadFile{"UnknownChoice", replaced(base_ucs, "\"ucs\"", "\"triaxial\""), "scenario", 1,
-                "got the string \"triaxial\", expected one of \"ucs\", \"brazilian\" or "
-                "\"permeability\""},
+                "got the string \"triaxial\", expected one of \"ucs\", \"brazilian\", "
+                "\"permeability\" or \"hydrofrac\""},
         BadFile{"MisspeltChoice", replaced(base_ucs, "\"rectangle\"", "\"rectangel\""),
                 "specimen.outline", 3, "did you mean \"rectangle\"?"},
         // Floats must be finite.
@@ -449,8 +449,8 @@ INSTANTIATE_TEST_SUITE_P(
         // Required keys.
         BadFile{"MissingScenario", replaced(base_ucs, "scenario = \"ucs\"", "title = \"x\""),
                 "scenario", 0,
-                "missing required key at the top level; expected one of \"ucs\", \"brazilian\" or "
-                "\"permeability\""},
+                "missing required key at the top level; expected one of \"ucs\", \"brazilian\", "
+                "\"permeability\" or \"hydrofrac\""},
         BadFile{"MissingMaxRadius", replaced(base_ucs, "radius_max_mm = 2.5", ""),
                 "specimen.radius_max_mm", 0,
                 "missing required key in table [specimen]; expected a number (mm). Largest "

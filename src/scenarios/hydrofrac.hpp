@@ -1,0 +1,21 @@
+#pragma once
+
+#include "io/case_config.hpp"
+#include "scenarios/scenario_result.hpp"
+
+namespace hfdem {
+
+// The hydraulic fracturing test (spec sections 6 and 10, docs/hydrofrac.md): the bonded
+// specimen with its borehole is confined by the servo walls with the fluid solver off,
+// the fluid is switched on (rock domains at S_0, the borehole an open cavity, the sides
+// as [fluid.boundary] says) and the borehole is pumped at the constant rate
+// Q_in = R V_b / K_f (V_b its apparent volume at the start of injection) until the
+// borehole pressure has fallen below injection.stop_pressure_fraction x its peak, a
+// crack lies within r_max of the outline, or injection.max_time_s has passed.
+// The timeseries has a row per output interval; summary.json gives the crack
+// initiation pressure (the borehole pressure at the step of the first crack after
+// injection starts), the breakdown pressure (the peak), the crack statistics and the
+// fluid balance. Checkpoints are not kept yet: --resume is refused.
+ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options);
+
+} // namespace hfdem
