@@ -535,7 +535,7 @@ CaseSchema make_schema() {
         {"fluid", "[fluid]",
          "The fluid of the channel-domain model (spec section 8, docs/fluid-model.md): "
          "channel law, fluid, inventory and the pressure scheme. Used by the permeability "
-         "test."},
+         "and hydrofrac scenarios."},
         {"fluid.boundary", "[fluid.boundary]",
          "The reservoir of each specimen side: `no_flow` (sealed) or `fixed_pressure` "
          "(held at `SIDE_pressure_mpa`). Default: every side drained at 0 MPa."},
