@@ -3,6 +3,7 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/stop_signal.hpp"
+#include "core/wall_clock.hpp"
 #include "hfdem/version.hpp"
 #include "io/checkpoint.hpp"
 #include "scenarios/confinement.hpp"
@@ -24,10 +25,6 @@
 namespace hfdem {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // The stop request is looked at about this often (in steps); it never changes what is
 // computed.

@@ -2,6 +2,7 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "core/wall_clock.hpp"
 #include "hfdem/version.hpp"
 #include "io/checkpoint.hpp"
 #include "scenarios/confinement.hpp"
@@ -19,10 +20,6 @@
 namespace hfdem {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // The flows through the inlet (left) and outlet (right) sides in the last fluid step.
 struct SideFlows {

@@ -3,6 +3,7 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/stop_signal.hpp"
+#include "core/wall_clock.hpp"
 #include "hfdem/version.hpp"
 #include "io/checkpoint.hpp"
 #include "scenarios/specimen_setup.hpp"
@@ -100,10 +101,6 @@ namespace {
 // about this long, so that a signal is answered within a fraction of a second.
 constexpr double burst_seconds_low = 0.05, burst_seconds_high = 0.2;
 constexpr std::int64_t first_burst_steps = 16;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Loading geometry measured once on the bonded specimen, before any step.
 void measure_reference(const Simulation& sim, const CaseConfig& config, PlatenRecorder& rec) {
