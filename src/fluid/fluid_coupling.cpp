@@ -68,6 +68,9 @@ void FluidCoupling::start(const FluidParameters& parameters, const Particles& pa
     balance_.start(inventory_);
     fluid_force_.assign(particles.size(), Vec2{});
     fluid_moment_.assign(particles.size(), 0.0);
+    particle_forced_.assign(particles.size(), 0);
+    forced_particles_.clear();
+    contact_list_revision_ = unknown_revision;
     enabled_ = true;
 }
 
@@ -77,10 +80,10 @@ void FluidCoupling::saturate_all() {
     balance_.start(inventory_);
 }
 
-bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds,
-                                      Contacts& contacts) {
-    // The flags record by record (in parallel: each record is its own), then the list
-    // in record order.
+bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds, Contacts& contacts,
+                                      bool unchanged_list) {
+    // The flags record by record (in parallel: each record is its own), counting the
+    // flips; then, if anything may have changed, the list in record order.
     const double limit = parameters_.separation_limit;
     const auto bond_count = static_cast<std::int64_t>(bonds.size());
     const auto contact_count = static_cast<std::int64_t>(contacts.size());
@@ -88,25 +91,29 @@ bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds,
         return norm_squared(particles.position[at(j)] - particles.position[at(i)]);
     };
     const std::int64_t threshold = parameters_.parallel_min_items;
-#pragma omp parallel if (bond_count + contact_count >= threshold)
+    std::int64_t flips = 0;
+#pragma omp parallel if (bond_count + contact_count >= threshold) reduction(+ : flips)
     {
 #pragma omp for schedule(static) nowait
         for (std::int64_t k = 0; k < bond_count; ++k) {
             Bond& b = bonds[static_cast<std::size_t>(k)];
-            if (b.intact) {
-                b.adjoining = true;
-                continue;
-            }
-            b.adjoining = adjoins(false, b.adjoining, distance_squared(b.i, b.j),
-                                  particles.radius[at(b.i)] + particles.radius[at(b.j)], limit);
+            const bool now =
+                b.intact || adjoins(false, b.adjoining, distance_squared(b.i, b.j),
+                                    particles.radius[at(b.i)] + particles.radius[at(b.j)], limit);
+            flips += now != b.adjoining ? 1 : 0;
+            b.adjoining = now;
         }
 #pragma omp for schedule(static)
         for (std::int64_t k = 0; k < contact_count; ++k) {
             Contact& c = contacts[static_cast<std::size_t>(k)];
-            c.adjoining = adjoins(false, c.adjoining, distance_squared(c.i, c.j),
-                                  particles.radius[at(c.i)] + particles.radius[at(c.j)], limit);
+            const bool now = adjoins(false, c.adjoining, distance_squared(c.i, c.j),
+                                     particles.radius[at(c.i)] + particles.radius[at(c.j)], limit);
+            flips += now != c.adjoining ? 1 : 0;
+            c.adjoining = now;
         }
     }
+    if (unchanged_list && flips == 0)
+        return false; // the same records with the same flags: the same pairs
     pairs_.clear();
     sources_.clear();
     for (std::size_t k = 0; k < bonds.size(); ++k)
@@ -215,6 +222,8 @@ void FluidCoupling::set_solver_topology(std::span<const double> radius) {
     const std::size_t m = channels.size();
     aperture_.resize(m);
     conductance_.resize(m);
+    force_channel_mark_.assign(m, 0);
+    force_channels_.clear();
     domain_volume_scratch_.resize(inventory_.size());
     if (network_.domain_count() > 0)
         solver_.set_topology({network_.domain_count(), node_a_, node_b_});
@@ -235,41 +244,63 @@ void FluidCoupling::update_apparent_volumes(std::span<const Vec2> position) {
     inventory_.update_apparent_volumes(domain_volume_scratch_);
 }
 
-void FluidCoupling::evaluate_apertures(const Particles& particles, const Bonds& bonds,
-                                       const Contacts& contacts) {
+void FluidCoupling::evaluate_channel(std::size_t k, const Particles& particles, const Bonds& bonds,
+                                     const Contacts& contacts) {
+    const ChannelSource s = sources_[k];
+    std::int32_t i = 0, j = 0;
+    double force = 0.0, rest = 0.0;
+    if (s.contact) {
+        const Contact& c = contacts[at(s.index)];
+        i = c.i;
+        j = c.j;
+        force = c.normal_force;
+        rest = particles.radius[at(i)] + particles.radius[at(j)];
+    } else {
+        const Bond& b = bonds[at(s.index)];
+        i = b.i;
+        j = b.j;
+        force = b.normal_force;
+        // d0: L0 while bonded (E15/E16 about the bond's rest length); a broken
+        // record is a contact, zero force at touch.
+        rest = b.intact ? b.rest_distance : particles.radius[at(i)] + particles.radius[at(j)];
+    }
+    // E15 (F > 0) does not use the opening: the distance only where E16 applies.
+    const double opening =
+        force > 0.0 ? 0.0 : norm(particles.position[at(j)] - particles.position[at(i)]) - rest;
+    // E15/E16 and E14 with the channel's F0 and t / (12 mu L_p) fixed at the topology
+    // change (they depend on the radii only).
+    const double w =
+        channel_aperture(force, opening, parameters_.channel.zero_load_aperture, closure_force_[k]);
+    aperture_[k] = w;
+    conductance_[k] = w * w * w * conductance_factor_[k];
+}
+
+void FluidCoupling::evaluate_all_apertures(const Particles& particles, const Bonds& bonds,
+                                           const Contacts& contacts) {
     const auto count = static_cast<std::int64_t>(sources_.size());
 #pragma omp parallel for schedule(static) if (count >= parameters_.parallel_min_items)
-    for (std::int64_t q = 0; q < count; ++q) {
-        const auto k = static_cast<std::size_t>(q);
-        const ChannelSource s = sources_[k];
-        std::int32_t i = 0, j = 0;
-        double force = 0.0, rest = 0.0;
-        if (s.contact) {
-            const Contact& c = contacts[at(s.index)];
-            i = c.i;
-            j = c.j;
-            force = c.normal_force;
-            rest = particles.radius[at(i)] + particles.radius[at(j)];
-        } else {
-            const Bond& b = bonds[at(s.index)];
-            i = b.i;
-            j = b.j;
-            force = b.normal_force;
-            // d0: L0 while bonded (E15/E16 about the bond's rest length); a broken
-            // record is a contact, zero force at touch.
-            rest = b.intact ? b.rest_distance : particles.radius[at(i)] + particles.radius[at(j)];
-        }
-        // E15 (F > 0) does not use the opening: the distance only where E16 applies.
-        const double opening =
-            force > 0.0 ? 0.0 : norm(particles.position[at(j)] - particles.position[at(i)]) - rest;
-        // E15/E16 and E14 with the channel's F0 and t / (12 mu L_p) fixed at the topology
-        // change (they depend on the radii only): evaluate_channels, one pass.
-        const double w = channel_aperture(force, opening, parameters_.channel.zero_load_aperture,
-                                          closure_force_[k]);
-        aperture_[k] = w;
-        conductance_[k] = w * w * w * conductance_factor_[k];
-    }
+    for (std::int64_t q = 0; q < count; ++q)
+        evaluate_channel(static_cast<std::size_t>(q), particles, bonds, contacts);
 }
+
+// What the pressure solver asks for: the conductances of the channels it needs.
+class FluidCoupling::ApertureSource final : public ChannelConductanceSource {
+  public:
+    ApertureSource(FluidCoupling& fluid, const Particles& particles, const Bonds& bonds,
+                   const Contacts& contacts)
+        : fluid_(fluid), particles_(particles), bonds_(bonds), contacts_(contacts) {}
+    void evaluate(std::span<const std::int32_t> channels) override {
+        for (const std::int32_t k : channels)
+            fluid_.evaluate_channel(static_cast<std::size_t>(k), particles_, bonds_, contacts_);
+    }
+    void evaluate_all() override { fluid_.evaluate_all_apertures(particles_, bonds_, contacts_); }
+
+  private:
+    FluidCoupling& fluid_;
+    const Particles& particles_;
+    const Bonds& bonds_;
+    const Contacts& contacts_;
+};
 
 double FluidCoupling::side_pressure(std::int32_t side) const {
     if (is_domain(side))
@@ -290,14 +321,42 @@ double FluidCoupling::side_pressure(std::int32_t side) const {
 void FluidCoupling::compute_forces(const Particles& particles) {
     const double t = thickness_;
     const auto channels = network_.channels();
-    const auto m = static_cast<std::int64_t>(channels.size());
     channel_push_.resize(channels.size());
     const auto domain_pressure = [&](std::int32_t side) {
         return is_domain(side) ? inventory_.pressure[at(side)] : 0.0;
     };
+    // The channels that can push: after a wet-region step, those of the touched domains
+    // with a pressure and those of a side reservoir at a pressure (every other channel
+    // has zero pressure on both sides), in increasing order, so that each particle sums
+    // its channels in the order of the full loop.
+    for (const std::int32_t k : force_channels_)
+        force_channel_mark_[at(k)] = 0;
+    force_channels_.clear();
+    const auto mark = [&](std::int32_t k) {
+        if (force_channel_mark_[at(k)] == 0) {
+            force_channel_mark_[at(k)] = 1;
+            force_channels_.push_back(k);
+        }
+    };
+    if (wet_region_step_) {
+        for (const int d : solver_.touched_domains())
+            if (inventory_.pressure[at(d)] != 0.0)
+                for (const std::int32_t k : solver_.domain_channels(d))
+                    mark(k);
+        for (const std::int32_t k : boundary_channels_) {
+            const FlowChannel& c = channels[at(k)];
+            if (side_pressure(c.plus_side) != 0.0 || side_pressure(c.minus_side) != 0.0)
+                mark(k);
+        }
+        std::sort(force_channels_.begin(), force_channels_.end());
+    } else {
+        for (std::size_t k = 0; k < channels.size(); ++k)
+            mark(static_cast<std::int32_t>(k));
+    }
+    const auto m = static_cast<std::int64_t>(force_channels_.size());
 #pragma omp parallel for schedule(static) if (m >= parameters_.parallel_min_items)
     for (std::int64_t q = 0; q < m; ++q) {
-        const auto k = static_cast<std::size_t>(q);
+        const auto k = at(force_channels_[static_cast<std::size_t>(q)]);
         const FlowChannel& c = channels[k];
         ChannelPush& push = channel_push_[k];
         push = {};
@@ -312,18 +371,30 @@ void FluidCoupling::compute_forces(const Particles& particles) {
         const Vec2 delta = particles.position[at(c.j)] - particles.position[at(c.i)];
         push.s = perp(delta / norm(delta));
     }
-    std::fill(fluid_force_.begin(), fluid_force_.end(), Vec2{});
-    std::fill(fluid_moment_.begin(), fluid_moment_.end(), 0.0);
-    for (std::size_t k = 0; k < channels.size(); ++k) {
-        const ChannelPush& push = channel_push_[k];
+    for (const std::int32_t p : forced_particles_) {
+        fluid_force_[at(p)] = Vec2{};
+        fluid_moment_[at(p)] = 0.0;
+        particle_forced_[at(p)] = 0;
+    }
+    forced_particles_.clear();
+    const auto force_on = [&](std::int32_t p) -> std::size_t {
+        if (particle_forced_[at(p)] == 0) {
+            particle_forced_[at(p)] = 1;
+            forced_particles_.push_back(p);
+        }
+        return at(p);
+    };
+    for (const std::int32_t q : force_channels_) {
+        const ChannelPush& push = channel_push_[at(q)];
         if (push.arc == 0.0 && push.drag == 0.0)
             continue;
-        const FlowChannel& c = channels[k];
+        const FlowChannel& c = channels[at(q)];
         const double ri = particles.radius[at(c.i)], rj = particles.radius[at(c.j)];
-        fluid_force_[at(c.i)] -= (ri * push.arc + push.drag) * push.s;
-        fluid_force_[at(c.j)] -= (rj * push.arc + push.drag) * push.s;
-        fluid_moment_[at(c.i)] -= ri * push.drag;
-        fluid_moment_[at(c.j)] += rj * push.drag;
+        const std::size_t i = force_on(c.i), j = force_on(c.j);
+        fluid_force_[i] -= (ri * push.arc + push.drag) * push.s;
+        fluid_force_[j] -= (rj * push.arc + push.drag) * push.s;
+        fluid_moment_[i] -= ri * push.drag;
+        fluid_moment_[j] += rj * push.drag;
     }
 }
 
@@ -333,7 +404,8 @@ bool FluidCoupling::sealed_side(std::int32_t side) const {
                FluidBoundaryKind::no_flow;
 }
 
-void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& contacts, double dt) {
+void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& contacts, double dt,
+                         std::int64_t contact_list_revision) {
     if (!enabled_)
         return;
     FluidStageTimes& times = statistics_.times;
@@ -343,7 +415,10 @@ void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& con
         into += std::chrono::duration<double>(now - clock).count();
         clock = now;
     };
-    const bool changed = collect_adjoining(particles, bonds, contacts);
+    const bool same_list = contact_list_revision != unknown_revision &&
+                           contact_list_revision == contact_list_revision_;
+    const bool changed = collect_adjoining(particles, bonds, contacts, same_list);
+    contact_list_revision_ = contact_list_revision;
     lap(times.adjacency);
     if (changed) {
         change_topology(particles);
@@ -351,14 +426,27 @@ void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& con
     }
     update_apparent_volumes(particles.position);
     lap(times.volumes);
-    evaluate_apertures(particles, bonds, contacts);
+    // The apertures: all of them for the explicit scheme, else those the solver asks for
+    // (timed with the solve).
+    ApertureSource apertures(*this, particles, bonds, contacts);
+    wet_region_step_ = parameters_.solver.scheme == FluidScheme::implicit_euler &&
+                       parameters_.solver.linear_solver == FluidLinearSolver::conjugate_gradient;
+    if (!wet_region_step_)
+        evaluate_all_apertures(particles, bonds, contacts);
     lap(times.apertures);
     const Injection injection{injection_rate_ != 0.0 ? network_.borehole_domain() : -1,
                               injection_rate_};
     side_inflow_rate_ = {};
     if (network_.domain_count() > 0) {
         statistics_.last_step =
-            solver_.step(inventory_, conductance_, parameters_.boundaries, injection, dt, balance_);
+            wet_region_step_
+                ? solver_.step_wet_region(inventory_, conductance_, apertures,
+                                          parameters_.boundaries, injection, dt, balance_)
+                : solver_.step(inventory_, conductance_, parameters_.boundaries, injection, dt,
+                               balance_);
+        // A CG stall inside the wet-region step falls back to the full step, which
+        // leaves no region: the forces then look at every channel.
+        wet_region_step_ = wet_region_step_ && solver_.last_step_was_wet_region();
         const auto volumes = solver_.channel_volumes();
         for (const std::int32_t channel : boundary_channels_) {
             const auto k = static_cast<std::size_t>(channel);
@@ -443,6 +531,9 @@ void FluidCoupling::restore(const FluidParameters& parameters, const FluidState&
     set_solver_topology(particles.radius);
     fluid_force_.assign(particles.size(), Vec2{});
     fluid_moment_.assign(particles.size(), 0.0);
+    particle_forced_.assign(particles.size(), 0);
+    forced_particles_.clear();
+    contact_list_revision_ = unknown_revision;
 }
 
 } // namespace hfdem

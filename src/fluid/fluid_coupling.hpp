@@ -100,8 +100,12 @@ class FluidCoupling {
     // One coupled step of length dt at the current positions: adjacency (updating the
     // records' flags), topology change with the conservative transfer, V_r, apertures,
     // the pressure update and the fluid forces (fluid_force(), fluid_moment()).
-    // Allocation-free while the topology does not change.
-    void step(const Particles& particles, Bonds& bonds, Contacts& contacts, double dt);
+    // Allocation-free while the topology does not change. `contact_list_revision` names
+    // the contact list (a new value whenever the records were relisted; the default,
+    // unknown, makes the step compare the adjoining pairs in full).
+    static constexpr std::int64_t unknown_revision = -1;
+    void step(const Particles& particles, Bonds& bonds, Contacts& contacts, double dt,
+              std::int64_t contact_list_revision = unknown_revision);
 
     // The constant-rate source into the borehole domain (spec section 10).
     void set_injection_rate(double rate) { injection_rate_ = rate; }
@@ -114,8 +118,16 @@ class FluidCoupling {
     // Results of the last step.
     std::span<const Vec2> fluid_force() const { return fluid_force_; }
     std::span<const double> fluid_moment() const { return fluid_moment_; }
+    // Apertures and conductances: the implicit step evaluates only the channels of the
+    // wet region (pressure_solver.hpp, step_wet_region); evaluate_all_apertures() makes
+    // every entry current.
     std::span<const double> aperture() const { return aperture_; }
     std::span<const double> conductance() const { return conductance_; }
+    void evaluate_all_apertures(const Particles& particles, const Bonds& bonds,
+                                const Contacts& contacts);
+    // The particles whose fluid force or moment may be non-zero after the last step (the
+    // others have exactly zero), each once.
+    std::span<const std::int32_t> forced_particles() const { return forced_particles_; }
     std::span<const ChannelSource> channel_sources() const { return sources_; }
     // Flow rate through each channel in the last step, from its plus to its minus side.
     double channel_flow_rate(std::size_t channel) const;
@@ -139,13 +151,18 @@ class FluidCoupling {
   private:
     // Updates the records' adjoining flags and fills pairs_/sources_; true when the
     // adjoining set differs from the network's.
-    bool collect_adjoining(const Particles& particles, Bonds& bonds, Contacts& contacts);
+    // With `unchanged_list` (the contact records are those of the last call) and no
+    // flag flipped, the pairs are the last ones: nothing is listed or compared.
+    bool collect_adjoining(const Particles& particles, Bonds& bonds, Contacts& contacts,
+                           bool unchanged_list = false);
     void rebuild_network(std::span<const Vec2> position, std::span<const double> radius);
     void change_topology(const Particles& particles);
     void set_solver_topology(std::span<const double> radius);
     void update_apparent_volumes(std::span<const Vec2> position);
-    void evaluate_apertures(const Particles& particles, const Bonds& bonds,
-                            const Contacts& contacts);
+    class ApertureSource; // the ChannelConductanceSource of a step
+    // E15/E16 and E14 for one channel into aperture_ / conductance_.
+    void evaluate_channel(std::size_t k, const Particles& particles, const Bonds& bonds,
+                          const Contacts& contacts);
     void compute_forces(const Particles& particles);
     double side_pressure(std::int32_t side) const;
     bool sealed_side(std::int32_t side) const; // a specimen side with no_flow
@@ -189,6 +206,12 @@ class FluidCoupling {
     std::vector<double> fluid_moment_;
     std::array<double, 4> side_inflow_rate_{};
     double last_dt_ = 0.0;
+    std::int64_t contact_list_revision_ = unknown_revision; // of the last collect
+    bool wet_region_step_ = false;                 // the last pressure step was step_wet_region's
+    std::vector<std::int32_t> force_channels_;     // channels that may push, increasing
+    std::vector<std::uint8_t> force_channel_mark_; // per channel: in force_channels_
+    std::vector<std::int32_t> forced_particles_;
+    std::vector<std::uint8_t> particle_forced_; // per particle: in forced_particles_
 };
 
 } // namespace hfdem

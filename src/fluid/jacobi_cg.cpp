@@ -53,7 +53,7 @@ void JacobiCgWorkspace::resize(int n) {
 
 JacobiCgResult solve_jacobi_cg(const CscView& a, std::span<const double> b, std::span<double> x,
                                JacobiCgWorkspace& work, double tolerance, int max_iterations,
-                               std::span<const int> active_rows) {
+                               std::span<const int> active_rows, std::span<const int> clear_rows) {
     const auto n = static_cast<std::size_t>(a.size);
     const Rows rows{active_rows, active_rows.empty() ? n : active_rows.size(), active_rows.empty()};
     auto& r = work.residual;
@@ -76,7 +76,10 @@ JacobiCgResult solve_jacobi_cg(const CscView& a, std::span<const double> b, std:
     if (!rows.all) {
         // Columns outside the rows couple to them with zero entries; their direction
         // entries are zeroed so that no stale value can enter a product.
-        std::fill(p.begin(), p.end(), 0.0);
+        if (clear_rows.empty())
+            std::fill(p.begin(), p.end(), 0.0);
+        for (const int row : clear_rows)
+            p[static_cast<std::size_t>(row)] = 0.0;
     }
     for (std::size_t k = 0; k < rows.count; ++k) {
         const std::size_t j = rows[k];

@@ -37,9 +37,14 @@ struct JacobiCgResult {
 // rows must be decoupled from them (zero entries between the two sets) and keep their
 // x. The result on the active rows is bit-identical to the full solve of a system whose
 // other rows are identity rows with a zero right-hand side and x = 0 (they add exact
-// zeros to every sum), at a cost proportional to the active rows.
+// zeros to every sum), at a cost proportional to the active rows. The direction entries
+// of the other rows are zeroed first: all of them, or only `clear_rows` when given
+// (which must then hold every row outside `active_rows` that the pattern couples to one
+// of them; x must be 0 there): the cost stays proportional to the rows near the active
+// ones.
 JacobiCgResult solve_jacobi_cg(const CscView& a, std::span<const double> b, std::span<double> x,
                                JacobiCgWorkspace& work, double tolerance, int max_iterations,
-                               std::span<const int> active_rows = {});
+                               std::span<const int> active_rows = {},
+                               std::span<const int> clear_rows = {});
 
 } // namespace hfdem

@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "fluid/jacobi_cg.hpp"
+#include "fluid/pressure_solver_linear.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -95,24 +96,6 @@ double explicit_stable_time_step(const DomainGraph& graph, const DomainInventory
     }
     return bound;
 }
-
-// The implicit system, all domains as unknowns with one fixed pattern (the channel
-// graph): a saturated domain's row is its backward-Euler balance; an unsaturated one is
-// decoupled (identity row, P = 0, and the coupling entries of its neighbours set to 0).
-// So the pattern, and the symbolic Cholesky analysis, change only with the topology.
-struct PressureSolver::Linear {
-    Eigen::SparseMatrix<double> matrix;
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> cholesky;
-    bool analysed = false;
-    std::vector<double> rhs;
-    std::vector<double> x;
-    std::vector<double> excess;   // V_f - V_p + Q_in dt (the known part of the balance)
-    std::vector<double> sat_diag; // c_d + dt sum C, c_d = V_r / K_f
-    std::vector<double> sat_rhs;  // excess + dt sum_(fixed sides) C P_side
-    Eigen::VectorXd eigen_rhs, eigen_x;
-    JacobiCgWorkspace cg;
-    std::vector<int> active_rows; // the saturated domains of the current pass, increasing
-};
 
 PressureSolver::PressureSolver(PressureSolverOptions options)
     : options_(options), linear_(std::make_unique<Linear>()) {}
@@ -217,6 +200,49 @@ void PressureSolver::set_topology(const DomainGraph& graph) {
     lin.eigen_x.resize(n);
     lin.cg.resize(n);
     lin.analysed = false; // symbolic analysis on the first Cholesky solve of this pattern
+
+    // The wet region's incidence: each domain's channels in increasing order (the order
+    // in which the full step's loops meet them, so that sums come out bit-identical).
+    domain_channel_start_.assign(m + 1, 0);
+    reservoir_channels_.clear();
+    for (std::size_t k = 0; k < channels; ++k) {
+        const int a = node_a_[k];
+        const int b = node_b_[k];
+        if (a == b)
+            continue;
+        if (is_reservoir_node(a) || is_reservoir_node(b))
+            reservoir_channels_.push_back(static_cast<std::int32_t>(k));
+        for (const int node : {a, b})
+            if (!is_reservoir_node(node))
+                ++domain_channel_start_[static_cast<std::size_t>(node) + 1];
+    }
+    for (std::size_t d = 0; d < m; ++d)
+        domain_channel_start_[d + 1] += domain_channel_start_[d];
+    domain_channel_.assign(static_cast<std::size_t>(domain_channel_start_[m]), 0);
+    std::vector<std::int32_t> fill(domain_channel_start_.begin(), domain_channel_start_.end() - 1);
+    for (std::size_t k = 0; k < channels; ++k) {
+        const int a = node_a_[k];
+        const int b = node_b_[k];
+        if (a == b)
+            continue;
+        for (const int node : {a, b})
+            if (!is_reservoir_node(node))
+                domain_channel_[static_cast<std::size_t>(fill[static_cast<std::size_t>(node)]++)] =
+                    static_cast<std::int32_t>(k);
+    }
+    in_live_.assign(m, 0);
+    in_touched_.assign(m, 0);
+    channel_live_.assign(channels, 0);
+    live_.clear();
+    touched_.clear();
+    live_channels_.clear();
+    previous_live_channels_.clear();
+    all_channels_dirty_ = false;
+    live_.reserve(m);
+    touched_.reserve(m);
+    live_channels_.reserve(channels);
+    new_channels_.reserve(channels);
+    previous_live_channels_.reserve(channels);
 }
 
 void PressureSolver::accumulate_channel_sums(const DomainInventory& inventory,
@@ -406,13 +432,7 @@ FluidStepReport PressureSolver::step(DomainInventory& inventory,
                                      std::span<const double> conductance,
                                      const FluidBoundaries& boundaries, const Injection& injection,
                                      double dt, FluidBalance& balance) {
-    check_sizes(node_a_.size(), conductance.size(), domain_count_, inventory.size());
-    if (!(dt > 0.0)) {
-        throw std::invalid_argument("pressure solver: dt must be positive");
-    }
-    if (injection.domain >= domain_count_ || injection.domain < -1) {
-        throw std::invalid_argument("pressure solver: injection domain out of range");
-    }
+    check_step(inventory, conductance, injection, dt);
     FluidStepReport report;
     report.scheme = options_.scheme;
     accumulate_channel_sums(inventory, conductance, boundaries, report);
@@ -425,10 +445,33 @@ FluidStepReport PressureSolver::step(DomainInventory& inventory,
     } else {
         solve_implicit(inventory, conductance, boundaries, injection, dt, report);
     }
-    // The inventory update: the same channel volumes for both ends (exact balance).
-    for (std::size_t d = 0; d < n; ++d) {
-        inventory.fluid_volume[d] += net_volume_[d];
+    finish_step(inventory, true, {}, injection, dt, balance, report);
+    return report;
+}
+
+void PressureSolver::check_step(const DomainInventory& inventory,
+                                std::span<const double> conductance, const Injection& injection,
+                                double dt) const {
+    check_sizes(node_a_.size(), conductance.size(), domain_count_, inventory.size());
+    if (!(dt > 0.0)) {
+        throw std::invalid_argument("pressure solver: dt must be positive");
     }
+    if (injection.domain >= domain_count_ || injection.domain < -1) {
+        throw std::invalid_argument("pressure solver: injection domain out of range");
+    }
+}
+
+// The inventory update: the same channel volumes for both ends (exact balance). Over
+// all domains or over `domains` (the wet region's touched domains).
+void PressureSolver::finish_step(DomainInventory& inventory, bool all, std::span<const int> domains,
+                                 const Injection& injection, double dt, FluidBalance& balance,
+                                 FluidStepReport& report) {
+    const std::size_t count = all ? inventory.size() : domains.size();
+    const auto domain = [&](std::size_t k) {
+        return all ? k : static_cast<std::size_t>(domains[k]);
+    };
+    for (std::size_t k = 0; k < count; ++k)
+        inventory.fluid_volume[domain(k)] += net_volume_[domain(k)];
     if (injection.domain >= 0) {
         const double injected = injection.rate * dt;
         inventory.fluid_volume[static_cast<std::size_t>(injection.domain)] += injected;
@@ -439,13 +482,18 @@ FluidStepReport PressureSolver::step(DomainInventory& inventory,
             balance.add_outflow(static_cast<WallSide>(s), step_outflow_[s]);
         }
     }
-    inventory.refresh_pressures();
-    for (std::size_t d = 0; d < n; ++d) {
+    // report.saturated_domains holds the count at the start when not `all`.
+    if (all)
+        report.saturated_domains = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t d = domain(k);
+        inventory.pressure[d] =
+            inventory_pressure(inventory.fluid_volume[d], inventory.pore_volume(d),
+                               inventory.apparent_volume[d], inventory.bulk_modulus);
         const std::uint8_t sat = inventory.saturated(d) ? 1 : 0;
-        report.saturated_domains += sat;
+        report.saturated_domains += sat - (all ? 0 : was_saturated_[d]);
         report.domains_switched += sat != was_saturated_[d] ? 1 : 0;
     }
-    return report;
 }
 
 } // namespace hfdem

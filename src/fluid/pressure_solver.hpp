@@ -61,6 +61,18 @@ double explicit_stable_time_step(const DomainGraph& graph, const DomainInventory
                                  std::span<const double> conductance,
                                  const FluidBoundaries& boundaries);
 
+// Fills conductances on demand for PressureSolver::step's wet-region path: evaluate()
+// must write C of each listed channel into the conductance span given to step() before
+// it returns; evaluate_all() all of them.
+class ChannelConductanceSource {
+  public:
+    virtual void evaluate(std::span<const std::int32_t> channels) = 0;
+    virtual void evaluate_all() = 0;
+
+  protected:
+    ~ChannelConductanceSource() = default;
+};
+
 // The pressure update over one step on an abstract domain graph (E14, E17, E18 through
 // the inventory of domain_inventory.hpp). Fluid moves only as channel volumes
 // q_k = C_k (P_a - P_b) dt, each subtracted from one end and added to the other (or
@@ -91,6 +103,35 @@ class PressureSolver {
                          const FluidBoundaries& boundaries, const Injection& injection, double dt,
                          FluidBalance& balance);
 
+    // The same step, bit for bit, at a cost proportional to the wet region rather than
+    // to the whole graph (implicit scheme with CG; otherwise, or when CG stalls, it asks
+    // `source` for every conductance and makes the full step). Fluid moves only through
+    // channels with a pressurised end, so the step works on the live domains L (saturated
+    // at the start, the injection domain, those next to a side reservoir at a non-zero
+    // pressure, and any that saturates during the active-set passes), the live channels
+    // (those incident to L; only their conductances are asked for) and the touched
+    // domains T (L and the far ends of the live channels). It requires the pressures of
+    // every domain outside T to be current (inventory.update_apparent_volumes() or
+    // refresh_pressures() since the last change of V_f), and leaves channel_volumes()
+    // zero outside the live channels.
+    FluidStepReport step_wet_region(DomainInventory& inventory, std::span<const double> conductance,
+                                    ChannelConductanceSource& source,
+                                    const FluidBoundaries& boundaries, const Injection& injection,
+                                    double dt, FluidBalance& balance);
+    // Whether the last step ran on the wet region (false: a full step, by scheme or
+    // after a CG stall); then T (unsorted) and the live channels (increasing).
+    bool last_step_was_wet_region() const { return last_wet_region_; }
+    std::span<const int> touched_domains() const { return touched_; }
+    std::span<const std::int32_t> live_channels() const { return live_channels_; }
+    // The channels of domain d (both ends a domain or one a reservoir; not self-loops),
+    // increasing.
+    std::span<const std::int32_t> domain_channels(int d) const {
+        const auto b = static_cast<std::size_t>(domain_channel_start_[static_cast<std::size_t>(d)]);
+        const auto e =
+            static_cast<std::size_t>(domain_channel_start_[static_cast<std::size_t>(d) + 1]);
+        return std::span<const std::int32_t>(domain_channel_).subspan(b, e - b);
+    }
+
     // Volume moved through each channel in the last step, from node_a to node_b, m^3.
     std::span<const double> channel_volumes() const { return channel_volume_; }
     const PressureSolverOptions& options() const { return options_; }
@@ -111,6 +152,19 @@ class PressureSolver {
                         const FluidBoundaries& boundaries, const Injection& injection, double dt,
                         FluidStepReport& report);
     void solve_linear(FluidStepReport& report);
+    void check_step(const DomainInventory& inventory, std::span<const double> conductance,
+                    const Injection& injection, double dt) const;
+    // The wet-region pieces (pressure_solver_local.cpp).
+    void make_live(int d, ChannelConductanceSource& source, std::span<const double> conductance,
+                   const DomainInventory& inventory, const FluidBoundaries& boundaries,
+                   const Injection& injection, double dt);
+    void touch(int d, const DomainInventory& inventory, const Injection& injection, double dt);
+    bool solve_wet_region(const DomainInventory& inventory, std::span<const double> conductance,
+                          ChannelConductanceSource& source, const FluidBoundaries& boundaries,
+                          const Injection& injection, double dt, FluidStepReport& report);
+    void finish_step(DomainInventory& inventory, bool all, std::span<const int> domains,
+                     const Injection& injection, double dt, FluidBalance& balance,
+                     FluidStepReport& report);
 
     PressureSolverOptions options_;
     int domain_count_ = 0;
@@ -122,6 +176,14 @@ class PressureSolver {
     std::vector<std::uint8_t> active_;        // saturated in the current active set
     std::vector<std::uint8_t> was_saturated_; // at the start of the step
     std::array<double, 4> step_outflow_{};
+    // Wet region: incidence (CSR by domain), membership flags and lists.
+    std::vector<std::int32_t> domain_channel_start_, domain_channel_;
+    std::vector<std::int32_t> reservoir_channels_; // channels with a reservoir end, increasing
+    std::vector<std::uint8_t> in_live_, in_touched_, channel_live_;
+    std::vector<int> live_, touched_;
+    std::vector<std::int32_t> live_channels_, new_channels_, previous_live_channels_;
+    bool all_channels_dirty_ = false;
+    bool last_wet_region_ = false; // a full step ran since the region was last cleared
     std::unique_ptr<Linear> linear_;
 };
 

@@ -219,6 +219,7 @@ ScenarioResult run_permeability(const CaseConfig& config, const RunOptions& opti
     s["channels"] = fluid.network().channels().size();
     s["permeability_m2"] = k;
     s["permeability_before_settling_m2"] = k_frozen;
+    sim.fluid().evaluate_all_apertures(sim.particles(), sim.bonds(), sim.contacts());
     s["lattice_estimate_m2"] = lattice_estimate(fluid, sim.particles());
     s["q_in_m3_s"] = last.flows.in;
     s["q_out_m3_s"] = last.flows.out;

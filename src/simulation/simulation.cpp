@@ -134,7 +134,7 @@ void Simulation::enable_fluid(const FluidParameters& parameters,
 }
 
 void Simulation::step_fluid_only(double dt) {
-    fluid_.step(particles_, bonds_, contacts_, dt);
+    fluid_.step(particles_, bonds_, contacts_, dt, rebuilds_);
 }
 
 void Simulation::couple_fluid() {
@@ -142,10 +142,11 @@ void Simulation::couple_fluid() {
     // pressure and drag forces (E19, E20) added to the particles before they move.
     if (!fluid_.enabled())
         return;
-    fluid_.step(particles_, bonds_, contacts_, dt_);
+    fluid_.step(particles_, bonds_, contacts_, dt_, rebuilds_);
     const auto force = fluid_.fluid_force();
     const auto moment = fluid_.fluid_moment();
-    for (std::size_t p = 0; p < particles_.size(); ++p) {
+    for (const std::int32_t q : fluid_.forced_particles()) { // the others have none
+        const auto p = static_cast<std::size_t>(q);
         particles_.force[p] += force[p];
         particles_.moment[p] += moment[p];
     }
