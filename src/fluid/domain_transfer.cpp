@@ -168,8 +168,7 @@ void DomainTransfer::compute(const FlowNetwork& before, const FlowNetwork& after
     }
 }
 
-double DomainTransfer::apply(std::span<const double> old_values,
-                             std::span<double> new_values,
+double DomainTransfer::apply(std::span<const double> old_values, std::span<double> new_values,
                              std::array<double, 4>* outside_by_side) const {
     if (old_values.size() != old_group_.size() || new_values.size() != new_group_.size())
         throw std::invalid_argument("DomainTransfer::apply: sizes differ from the networks");

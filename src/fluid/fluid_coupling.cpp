@@ -222,8 +222,7 @@ void FluidCoupling::set_solver_topology(std::span<const double> radius) {
     const std::size_t m = channels.size();
     aperture_.resize(m);
     conductance_.resize(m);
-    force_channel_mark_.assign(m, 0);
-    force_channels_.clear();
+    force_channels_.resize(m);
     domain_volume_scratch_.resize(inventory_.size());
     if (network_.domain_count() > 0)
         solver_.set_topology({network_.domain_count(), node_a_, node_b_});
@@ -329,47 +328,41 @@ void FluidCoupling::compute_forces(const Particles& particles) {
     // with a pressure and those of a side reservoir at a pressure (every other channel
     // has zero pressure on both sides), in increasing order, so that each particle sums
     // its channels in the order of the full loop.
-    for (const std::int32_t k : force_channels_)
-        force_channel_mark_[at(k)] = 0;
     force_channels_.clear();
-    const auto mark = [&](std::int32_t k) {
-        if (force_channel_mark_[at(k)] == 0) {
-            force_channel_mark_[at(k)] = 1;
-            force_channels_.push_back(k);
-        }
-    };
+    const std::size_t all = wet_region_step_ ? 0 : channels.size();
     if (wet_region_step_) {
         for (const int d : solver_.touched_domains())
             if (inventory_.pressure[at(d)] != 0.0)
                 for (const std::int32_t k : solver_.domain_channels(d))
-                    mark(k);
+                    force_channels_.insert(at(k));
         for (const std::int32_t k : boundary_channels_) {
             const FlowChannel& c = channels[at(k)];
             if (side_pressure(c.plus_side) != 0.0 || side_pressure(c.minus_side) != 0.0)
-                mark(k);
+                force_channels_.insert(at(k));
         }
-        std::sort(force_channels_.begin(), force_channels_.end());
-    } else {
-        for (std::size_t k = 0; k < channels.size(); ++k)
-            mark(static_cast<std::int32_t>(k));
     }
-    const auto m = static_cast<std::int64_t>(force_channels_.size());
-#pragma omp parallel for schedule(static) if (m >= parameters_.parallel_min_items)
-    for (std::int64_t q = 0; q < m; ++q) {
-        const auto k = at(force_channels_[static_cast<std::size_t>(q)]);
+    const auto push_of = [&](std::size_t k) {
         const FlowChannel& c = channels[k];
         ChannelPush& push = channel_push_[k];
         push = {};
         if (c.plus_side == c.minus_side)
-            continue; // the same face on both sides: no net pressure, no flow
+            return; // the same face on both sides: no net pressure, no flow
         push.arc = (domain_pressure(c.plus_side) - domain_pressure(c.minus_side)) * t;
         if (!sealed_side(c.plus_side) && !sealed_side(c.minus_side))
             push.drag =
                 0.5 * aperture_[k] * (side_pressure(c.plus_side) - side_pressure(c.minus_side)) * t;
         if (push.arc == 0.0 && push.drag == 0.0)
-            continue;
+            return;
         const Vec2 delta = particles.position[at(c.j)] - particles.position[at(c.i)];
         push.s = perp(delta / norm(delta));
+    };
+    if (wet_region_step_) {
+        force_channels_.for_each(push_of);
+    } else {
+        const auto m = static_cast<std::int64_t>(all);
+#pragma omp parallel for schedule(static) if (m >= parameters_.parallel_min_items)
+        for (std::int64_t q = 0; q < m; ++q)
+            push_of(static_cast<std::size_t>(q));
     }
     for (const std::int32_t p : forced_particles_) {
         fluid_force_[at(p)] = Vec2{};
@@ -384,18 +377,24 @@ void FluidCoupling::compute_forces(const Particles& particles) {
         }
         return at(p);
     };
-    for (const std::int32_t q : force_channels_) {
-        const ChannelPush& push = channel_push_[at(q)];
+    const auto scatter = [&](std::size_t k) {
+        const ChannelPush& push = channel_push_[k];
         if (push.arc == 0.0 && push.drag == 0.0)
-            continue;
-        const FlowChannel& c = channels[at(q)];
+            return;
+        const FlowChannel& c = channels[k];
         const double ri = particles.radius[at(c.i)], rj = particles.radius[at(c.j)];
         const std::size_t i = force_on(c.i), j = force_on(c.j);
         fluid_force_[i] -= (ri * push.arc + push.drag) * push.s;
         fluid_force_[j] -= (rj * push.arc + push.drag) * push.s;
         fluid_moment_[i] -= ri * push.drag;
         fluid_moment_[j] += rj * push.drag;
-    }
+    };
+    // Channel by channel in increasing order: each particle sums in the full loop's order.
+    if (wet_region_step_)
+        force_channels_.for_each(scatter);
+    else
+        for (std::size_t k = 0; k < all; ++k)
+            scatter(k);
 }
 
 bool FluidCoupling::sealed_side(std::int32_t side) const {

@@ -6,6 +6,7 @@
 // (simulation/) calls step() once per mechanical step between the force evaluation
 // and the integration; docs/fluid-model.md describes every choice.
 
+#include "core/index_set.hpp"
 #include "core/vec2.hpp"
 #include "fluid/channel_law.hpp"
 #include "fluid/domain_inventory.hpp"
@@ -207,9 +208,8 @@ class FluidCoupling {
     std::array<double, 4> side_inflow_rate_{};
     double last_dt_ = 0.0;
     std::int64_t contact_list_revision_ = unknown_revision; // of the last collect
-    bool wet_region_step_ = false;                 // the last pressure step was step_wet_region's
-    std::vector<std::int32_t> force_channels_;     // channels that may push, increasing
-    std::vector<std::uint8_t> force_channel_mark_; // per channel: in force_channels_
+    bool wet_region_step_ = false; // the last pressure step was step_wet_region's
+    IndexSet force_channels_;      // after a wet-region step: the channels that may push
     std::vector<std::int32_t> forced_particles_;
     std::vector<std::uint8_t> particle_forced_; // per particle: in forced_particles_
 };

@@ -230,19 +230,14 @@ void PressureSolver::set_topology(const DomainGraph& graph) {
                 domain_channel_[static_cast<std::size_t>(fill[static_cast<std::size_t>(node)]++)] =
                     static_cast<std::int32_t>(k);
     }
-    in_live_.assign(m, 0);
+    live_.resize(m);
     in_touched_.assign(m, 0);
-    channel_live_.assign(channels, 0);
-    live_.clear();
     touched_.clear();
-    live_channels_.clear();
-    previous_live_channels_.clear();
-    all_channels_dirty_ = false;
-    live_.reserve(m);
     touched_.reserve(m);
-    live_channels_.reserve(channels);
+    live_channels_.resize(channels);
+    previous_live_channels_.resize(channels);
     new_channels_.reserve(channels);
-    previous_live_channels_.reserve(channels);
+    all_channels_dirty_ = false;
 }
 
 void PressureSolver::accumulate_channel_sums(const DomainInventory& inventory,

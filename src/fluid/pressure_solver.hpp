@@ -1,5 +1,6 @@
 #pragma once
 
+#include "core/index_set.hpp"
 #include "fluid/domain_inventory.hpp"
 #include "fluid/fluid_balance.hpp"
 #include "fluid/fluid_graph.hpp"
@@ -119,10 +120,9 @@ class PressureSolver {
                                     const FluidBoundaries& boundaries, const Injection& injection,
                                     double dt, FluidBalance& balance);
     // Whether the last step ran on the wet region (false: a full step, by scheme or
-    // after a CG stall); then T (unsorted) and the live channels (increasing).
+    // after a CG stall); then T (unsorted).
     bool last_step_was_wet_region() const { return last_wet_region_; }
     std::span<const int> touched_domains() const { return touched_; }
-    std::span<const std::int32_t> live_channels() const { return live_channels_; }
     // The channels of domain d (both ends a domain or one a reservoir; not self-loops),
     // increasing.
     std::span<const std::int32_t> domain_channels(int d) const {
@@ -178,10 +178,12 @@ class PressureSolver {
     std::array<double, 4> step_outflow_{};
     // Wet region: incidence (CSR by domain), membership flags and lists.
     std::vector<std::int32_t> domain_channel_start_, domain_channel_;
-    std::vector<std::int32_t> reservoir_channels_; // channels with a reservoir end, increasing
-    std::vector<std::uint8_t> in_live_, in_touched_, channel_live_;
-    std::vector<int> live_, touched_;
-    std::vector<std::int32_t> live_channels_, new_channels_, previous_live_channels_;
+    std::vector<std::int32_t> reservoir_channels_;    // channels with a reservoir end, increasing
+    IndexSet live_;                                   // L
+    std::vector<std::uint8_t> in_touched_;            // per domain: in touched_
+    std::vector<int> touched_;                        // T
+    IndexSet live_channels_, previous_live_channels_; // of this and the last step
+    std::vector<std::int32_t> new_channels_;          // made live by one make_live
     bool all_channels_dirty_ = false;
     bool last_wet_region_ = false; // a full step ran since the region was last cleared
     std::unique_ptr<Linear> linear_;

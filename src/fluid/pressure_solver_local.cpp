@@ -51,20 +51,17 @@ void PressureSolver::make_live(int d, ChannelConductanceSource& source,
                                const DomainInventory& inventory, const FluidBoundaries& boundaries,
                                const Injection& injection, double dt) {
     const std::size_t i = at(d);
-    in_live_[i] = 1;
-    live_.push_back(d);
+    live_.insert(i);
     if (in_touched_[i] == 0)
         touch(d, inventory, injection, dt);
     new_channels_.clear();
     for (const std::int32_t k : domain_channels(d))
-        if (channel_live_[static_cast<std::size_t>(k)] == 0)
+        if (live_channels_.insert(static_cast<std::size_t>(k)))
             new_channels_.push_back(k);
     source.evaluate(new_channels_);
     for (const std::int32_t k : new_channels_) {
         const auto c = static_cast<std::size_t>(k);
-        channel_live_[c] = 1;
         channel_volume_[c] = 0.0;
-        live_channels_.push_back(k);
         const int other = node_a_[c] == d ? node_b_[c] : node_a_[c];
         if (!is_reservoir_node(other) && in_touched_[at(other)] == 0)
             touch(other, inventory, injection, dt);
@@ -99,9 +96,7 @@ PressureSolver::step_wet_region(DomainInventory& inventory, std::span<const doub
     const auto full_step = [&] {
         source.evaluate_all();
         for (const int d : touched_)
-            in_touched_[at(d)] = in_live_[at(d)] = 0;
-        for (const std::int32_t k : live_channels_)
-            channel_live_[static_cast<std::size_t>(k)] = 0;
+            in_touched_[at(d)] = 0;
         touched_.clear();
         live_.clear();
         live_channels_.clear();
@@ -116,13 +111,11 @@ PressureSolver::step_wet_region(DomainInventory& inventory, std::span<const doub
 
     // The region of the last step goes; this step's is grown from its seeds.
     for (const int d : touched_)
-        in_touched_[at(d)] = in_live_[at(d)] = 0;
-    for (const std::int32_t k : live_channels_)
-        channel_live_[static_cast<std::size_t>(k)] = 0;
+        in_touched_[at(d)] = 0;
+    touched_.clear();
+    live_.clear();
     previous_live_channels_.swap(live_channels_);
     live_channels_.clear();
-    live_.clear();
-    touched_.clear();
 
     FluidStepReport report;
     report.scheme = options_.scheme;
@@ -137,7 +130,7 @@ PressureSolver::step_wet_region(DomainInventory& inventory, std::span<const doub
             make_live(static_cast<int>(d), source, conductance, inventory, boundaries, injection,
                       dt);
     const auto seed = [&](int d) {
-        if (in_live_[at(d)] == 0)
+        if (!live_.contains(at(d)))
             make_live(d, source, conductance, inventory, boundaries, injection, dt);
     };
     if (injection.domain >= 0)
@@ -149,15 +142,14 @@ PressureSolver::step_wet_region(DomainInventory& inventory, std::span<const doub
         if (open_side(boundaries, side) && side_pressure(boundaries, side) != 0.0)
             seed(is_reservoir_node(a) ? b : a);
     }
-    std::sort(live_.begin(), live_.end());
-    std::sort(live_channels_.begin(), live_channels_.end());
 
     // The explicit bound over the saturated domains (all of them are live).
     double bound = std::numeric_limits<double>::infinity();
-    for (const int d : live_)
-        if (was_saturated_[at(d)] != 0 && conductance_sum_[at(d)] > 0.0)
-            bound = std::min(bound, inventory.apparent_volume[at(d)] /
-                                        (inventory.bulk_modulus * conductance_sum_[at(d)]));
+    live_.for_each([&](std::size_t d) {
+        if (was_saturated_[d] != 0 && conductance_sum_[d] > 0.0)
+            bound = std::min(bound, inventory.apparent_volume[d] /
+                                        (inventory.bulk_modulus * conductance_sum_[d]));
+    });
     report.explicit_stable_dt = bound;
 
     if (!solve_wet_region(inventory, conductance, source, boundaries, injection, dt, report))
@@ -165,13 +157,14 @@ PressureSolver::step_wet_region(DomainInventory& inventory, std::span<const doub
 
     if (all_channels_dirty_) {
         for (std::size_t k = 0; k < channel_volume_.size(); ++k)
-            if (channel_live_[k] == 0)
+            if (!live_channels_.contains(k))
                 channel_volume_[k] = 0.0;
         all_channels_dirty_ = false;
     } else {
-        for (const std::int32_t k : previous_live_channels_)
-            if (channel_live_[static_cast<std::size_t>(k)] == 0)
-                channel_volume_[static_cast<std::size_t>(k)] = 0.0;
+        previous_live_channels_.for_each([&](std::size_t k) {
+            if (!live_channels_.contains(k))
+                channel_volume_[k] = 0.0;
+        });
     }
     last_wet_region_ = true;
     report.saturated_domains = saturated;
@@ -190,23 +183,21 @@ bool PressureSolver::solve_wet_region(const DomainInventory& inventory,
     report.active_set_converged = false;
     for (int pass = 0; pass < options_.max_active_set_iterations; ++pass) {
         lin.active_rows.clear();
-        for (const int d : live_) {
-            const std::size_t i = at(d);
+        live_.for_each([&](std::size_t i) { // increasing, as CG's sums need
             if (active_[i] != 0) {
-                lin.active_rows.push_back(d);
+                lin.active_rows.push_back(static_cast<int>(i));
                 value[slot_diag_[i]] = lin.sat_diag[i];
                 lin.rhs[i] = lin.sat_rhs[i];
             }
-        }
+        });
         for (const int d : touched_)
             if (active_[at(d)] == 0) {
                 lin.x[at(d)] = 0.0;
                 lin.rhs[at(d)] = 0.0;
             }
-        for (const std::int32_t q : live_channels_) {
-            const auto k = static_cast<std::size_t>(q);
+        live_channels_.for_each([&](std::size_t k) { // increasing: first_in_slot_ holds
             if (slot_ab_[k] < 0)
-                continue;
+                return;
             const bool coupled = active_[at(node_a_[k])] != 0 && active_[at(node_b_[k])] != 0;
             const double v = coupled ? -dt * conductance[k] : 0.0;
             if (first_in_slot_[k] != 0) {
@@ -216,7 +207,7 @@ bool PressureSolver::solve_wet_region(const DomainInventory& inventory,
                 value[slot_ab_[k]] += v;
                 value[slot_ba_[k]] += v;
             }
-        }
+        });
         if (!lin.active_rows.empty()) {
             const CscView view{domain_count_, lin.matrix.outerIndexPtr(),
                                lin.matrix.innerIndexPtr(), lin.matrix.valuePtr(),
@@ -238,14 +229,13 @@ bool PressureSolver::solve_wet_region(const DomainInventory& inventory,
             return is_reservoir_node(node) ? side_pressure(boundaries, node)
                                            : std::max(0.0, lin.x[at(node)]);
         };
-        for (const std::int32_t q : live_channels_) {
-            const auto k = static_cast<std::size_t>(q);
+        live_channels_.for_each([&](std::size_t k) { // increasing: the full step's sums
             const int a = node_a_[k];
             const int b = node_b_[k];
             if ((is_reservoir_node(a) && !open_side(boundaries, a)) ||
                 (is_reservoir_node(b) && !open_side(boundaries, b))) {
                 channel_volume_[k] = 0.0;
-                continue;
+                return;
             }
             const double v = dt * conductance[k] * (node_pressure(a) - node_pressure(b));
             channel_volume_[k] = v;
@@ -257,11 +247,10 @@ bool PressureSolver::solve_wet_region(const DomainInventory& inventory,
                 step_outflow_[static_cast<int>(reservoir_side(b))] += v;
             else
                 net_volume_[at(b)] += v;
-        }
+        });
 
         // The saturation switch over T (no domain outside it gains or has fluid to spare).
         int changed = 0;
-        bool grew = false;
         const std::size_t count = touched_.size(); // those touched later have no flows yet
         for (std::size_t t = 0; t < count; ++t) {
             const int d = touched_[t];
@@ -274,15 +263,9 @@ bool PressureSolver::solve_wet_region(const DomainInventory& inventory,
             } else if (lin.excess[i] + net_volume_[i] > 0.0) {
                 active_[i] = 1;
                 ++changed;
-                if (in_live_[i] == 0) {
+                if (!live_.contains(i))
                     make_live(d, source, conductance, inventory, boundaries, injection, dt);
-                    grew = true;
-                }
             }
-        }
-        if (grew) {
-            std::sort(live_.begin(), live_.end());
-            std::sort(live_channels_.begin(), live_channels_.end());
         }
         if (changed == 0) {
             report.active_set_converged = true;
