@@ -39,7 +39,8 @@ void PressureSolver::touch(int d, const DomainInventory& inventory, const Inject
     Linear& lin = *linear_;
     const double injected = d == injection.domain ? injection.rate * dt : 0.0;
     lin.excess[i] = inventory.fluid_volume[i] - inventory.pore_volume(i) + injected;
-    active_[i] = was_saturated_[i];
+    active_[i] = inventory.saturated(i) ? 1 : 0; // was_saturated_, which the scan may not
+                                                 // have reached yet
     lin.x[i] = active_[i] != 0 ? inventory.pressure[i] : 0.0; // warm start
     net_volume_[i] = 0.0;
 }
@@ -123,12 +124,12 @@ PressureSolver::step_wet_region(DomainInventory& inventory, std::span<const doub
     int saturated = 0;
     for (std::size_t d = 0; d < n; ++d) {
         was_saturated_[d] = inventory.saturated(d) ? 1 : 0;
-        saturated += was_saturated_[d];
-    }
-    for (std::size_t d = 0; d < n; ++d)
-        if (was_saturated_[d] != 0)
+        if (was_saturated_[d] != 0) {
+            ++saturated;
             make_live(static_cast<int>(d), source, conductance, inventory, boundaries, injection,
                       dt);
+        }
+    }
     const auto seed = [&](int d) {
         if (!live_.contains(at(d)))
             make_live(d, source, conductance, inventory, boundaries, injection, dt);
