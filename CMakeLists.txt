@@ -41,6 +41,12 @@ target_link_libraries(hfdem_lib PUBLIC tomlplusplus::tomlplusplus fmt::fmt Eigen
 add_executable(hfdem apps/hfdem.cpp)
 target_link_libraries(hfdem PRIVATE hfdem_lib CLI11::CLI11)
 
+# The figures (docs/figures.md): the program runs python/hfdem_plot.py, found next to
+# itself (copied there at configure time, again whenever it changes), else in this tree.
+configure_file(python/hfdem_plot.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/hfdem_plot.py COPYONLY)
+set_source_files_properties(src/io/plot_runner.cpp PROPERTIES COMPILE_DEFINITIONS
+  HFDEM_PLOT_SCRIPT_SOURCE="${CMAKE_SOURCE_DIR}/python/hfdem_plot.py")
+
 if(HFDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -7,6 +7,7 @@
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output_directory.hpp"
+#include "io/plot_runner.hpp"
 #include "io/table_writers.hpp"
 #include "packing/packing.hpp"
 #include "scenarios/permeability_calibration.hpp"
@@ -27,8 +28,19 @@ constexpr int exit_checkpoint_refused = 4;
 // An interrupted run exits 128 + the signal (130 for SIGINT, 143 for SIGTERM), as a
 // shell reports a process the signal ended.
 
+// The figures at the end of a run: the report is written already, so a failure here is
+// a warning and changes neither the report nor the exit code.
+void make_run_figures(const std::string& out_dir, bool quiet) {
+    try {
+        hfdem::make_figures(out_dir, quiet);
+    } catch (const std::exception& e) {
+        std::cerr << "hfdem: warning: figures not made: " << e.what() << "; the report in "
+                  << out_dir << " is complete (retry with: hfdem plot " << out_dir << ")\n";
+    }
+}
+
 int command_run(const std::string& case_file, const std::string& out_dir, int threads, bool quiet,
-                bool overwrite, bool resume) {
+                bool overwrite, bool resume, bool plots) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
     hfdem::validate_case_with_specimen(config); // before anything is written
     hfdem::prepare_output_directory(out_dir, resume      ? hfdem::OutputMode::resume
@@ -53,7 +65,14 @@ int command_run(const std::string& case_file, const std::string& out_dir, int th
     }
     if (!quiet)
         std::cerr << "wrote " << out_dir << "/summary.json\n";
+    if (plots)
+        make_run_figures(out_dir, quiet);
     std::cout << result.summary.dump(2) << "\n";
+    return 0;
+}
+
+int command_plot(const std::string& run_dir, bool quiet) {
+    hfdem::make_figures(run_dir, quiet);
     return 0;
 }
 
@@ -170,7 +189,7 @@ int main(int argc, char** argv) {
 
     std::string case_file, out_dir;
     int threads = 1;
-    bool quiet = false, overwrite = false, resume = false;
+    bool quiet = false, overwrite = false, resume = false, no_plots = false;
 
     auto* run = app.add_subcommand("run", "run the scenario of a case file");
     run->add_option("case", case_file, "case file (TOML)")->required();
@@ -182,6 +201,14 @@ int main(int argc, char** argv) {
     run->add_flag("--resume", resume,
                   "continue the run whose checkpoint (checkpoint.bin) the --out directory holds")
         ->excludes(run_overwrite);
+    run->add_flag("--no-plots", no_plots, "do not make the figures (docs/figures.md) at the end");
+
+    auto* plot =
+        app.add_subcommand("plot", "make the figures (PNG) of a finished run in DIR/figures");
+    plot->add_option("dir", out_dir, "the run's output directory")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    plot->add_flag("--quiet", quiet, "no progress lines on stderr (errors still)");
 
     auto* check = app.add_subcommand("check", "validate a case file, run nothing");
     check->add_option("case", case_file, "case file (TOML)")->required();
@@ -221,7 +248,9 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     try {
         if (run->parsed())
-            return command_run(case_file, out_dir, threads, quiet, overwrite, resume);
+            return command_run(case_file, out_dir, threads, quiet, overwrite, resume, !no_plots);
+        if (plot->parsed())
+            return command_plot(out_dir, quiet);
         if (check->parsed())
             return command_check(case_file);
         if (pack->parsed())

@@ -2,6 +2,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/plot_runner.hpp"
 #include "io/table_writers.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -32,6 +33,8 @@ void prepare_output_directory(const std::filesystem::path& dir, OutputMode mode)
                                      "its results, or --resume to continue the run it holds");
         // A checkpoint left by an earlier run is not this run's: never resume from it.
         fs::remove(checkpoint);
+        // Nor are its figures (a run with --no-plots would leave them looking current).
+        fs::remove_all(dir / plot_directory_name);
         return;
     }
     fs::create_directories(dir);

@@ -13,7 +13,8 @@ enum class OutputMode {
 };
 
 // Readies `dir` for a run. fresh: creates it if needed, refuses (std::runtime_error)
-// a non-empty one. overwrite: creates it if needed, removes DIR/checkpoint.bin.
+// a non-empty one. overwrite: creates it if needed, removes DIR/checkpoint.bin and the
+// figures directory DIR/figures/.
 // resume: `dir` must hold checkpoint.bin, else CheckpointError (io/checkpoint.hpp).
 void prepare_output_directory(const std::filesystem::path& dir, OutputMode mode);
 
