@@ -573,6 +573,8 @@ def figure_borehole_pressure(context):
     if not timeseries.has("borehole_pressure_mpa"):
         raise MissingInput("column borehole_pressure_mpa in timeseries.csv "
                            "(not a hydraulic fracturing run)")
+    if len(timeseries) == 0:
+        raise MissingInput("rows in timeseries.csv (it has its header only)")
     summary = context.summary
     times = timeseries.numbers("time_s")
     pressure = timeseries.numbers("borehole_pressure_mpa")
@@ -614,7 +616,7 @@ def figure_borehole_pressure(context):
     rate = summary_number(summary, "pressurizing_rate_mpa_s")
     axes.set_title(
         "Borehole pressure during injection"
-        + (" (nominal rate R = {:.4g} MPa/s)".format(rate) if rate is not None else ""),
+        + (" (nominal rate R = {:.6g} MPa/s)".format(rate) if rate is not None else ""),
         fontsize=10,
     )
     return figure

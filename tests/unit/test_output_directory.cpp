@@ -3,6 +3,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output_directory.hpp"
+#include "io/plot_runner.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -56,6 +57,18 @@ TEST(OutputDirectory, OverwriteRemovesAnEarlierRunsCheckpointOnly) {
     touch(dir / checkpoint_file_name);
     EXPECT_EQ(message_of(dir, OutputMode::overwrite), "");
     EXPECT_FALSE(fs::exists(dir / checkpoint_file_name));
+    EXPECT_TRUE(fs::exists(dir / "summary.json"));
+    fs::remove_all(dir);
+}
+
+TEST(OutputDirectory, OverwriteRemovesAnEarlierRunsFigures) {
+    // They show the earlier run: a run with --no-plots must not leave them looking current.
+    const fs::path dir = scratch("figures");
+    fs::create_directories(dir / plot_directory_name);
+    touch(dir / plot_directory_name / "fracture.png");
+    touch(dir / "summary.json");
+    EXPECT_EQ(message_of(dir, OutputMode::overwrite), "");
+    EXPECT_FALSE(fs::exists(dir / plot_directory_name));
     EXPECT_TRUE(fs::exists(dir / "summary.json"));
     fs::remove_all(dir);
 }
