@@ -9,6 +9,7 @@
 #include "io/output_directory.hpp"
 #include "io/table_writers.hpp"
 #include "packing/packing.hpp"
+#include "scenarios/case_batch.hpp"
 #include "scenarios/permeability_calibration.hpp"
 #include "scenarios/run_scenario.hpp"
 
@@ -16,8 +17,10 @@
 #include <algorithm>
 #include <chrono>
 #include <fmt/format.h>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 namespace {
 
@@ -161,6 +164,59 @@ int command_calibrate_permeability(const std::string& case_file, const std::stri
     return 0;
 }
 
+struct CasesArguments {
+    std::string out_dir;
+    std::string only;
+    std::string cases_dir = "examples/reference";
+    int jobs = 1;
+    int threads = 0; // 0: 1 when jobs > 1, else the hardware threads
+    bool table_only = false;
+    bool quiet = false;
+};
+
+int command_cases(const CasesArguments& a) {
+    const std::filesystem::path out = a.out_dir;
+    std::vector<std::string> names;
+    int exit_code = 0;
+    if (a.table_only) {
+        std::vector<hfdem::BatchCase> found;
+        for (const std::string& name : hfdem::cases_in_output(out))
+            found.push_back({name, {}});
+        if (found.empty())
+            throw hfdem::BatchError(out.string() + " holds no case results to tabulate");
+        for (const hfdem::BatchCase& c :
+             hfdem::select_cases(found, hfdem::split_case_names(a.only)))
+            names.push_back(c.name);
+    } else {
+        const std::vector<hfdem::BatchCase> cases =
+            hfdem::select_cases(hfdem::list_cases(a.cases_dir), hfdem::split_case_names(a.only));
+        hfdem::install_stop_signal_handlers();
+        hfdem::BatchOptions options;
+        options.program = std::filesystem::read_symlink("/proc/self/exe");
+        options.out_dir = out;
+        options.jobs = a.jobs;
+        options.threads = a.threads > 0 ? a.threads
+                          : a.jobs > 1
+                              ? 1
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        options.quiet = a.quiet;
+        options.stop_signal = hfdem::requested_stop_signal;
+        const hfdem::BatchOutcome outcome = hfdem::run_case_batch(cases, options);
+        for (const hfdem::BatchCase& c : cases)
+            names.push_back(c.name);
+        if (outcome.stop_signal != 0)
+            exit_code = 128 + outcome.stop_signal;
+        else if (outcome.failed > 0)
+            exit_code = exit_run_error;
+    }
+    hfdem::write_comparison(out, names);
+    if (!a.quiet)
+        std::cerr << "wrote " << (out / "comparison.md").string() << " and comparison.csv\n";
+    std::ifstream table(out / "comparison.md");
+    std::cout << table.rdbuf();
+    return exit_code;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -218,6 +274,26 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1024));
     calibrate_permeability->add_flag("--quiet", quiet, "no progress lines on stderr");
 
+    CasesArguments cases_args;
+    auto* cases = app.add_subcommand(
+        "cases", "run a batch of cases (default: the 12 reference cases) as child runs into "
+                 "OUT/<case>/, skipping finished ones, and tabulate them in OUT/comparison.md "
+                 "and OUT/comparison.csv");
+    cases->add_option("--out", cases_args.out_dir, "output directory of the batch")->required();
+    cases->add_option("--only", cases_args.only, "comma-separated case names (default: all)");
+    cases->add_option("--jobs", cases_args.jobs, "cases run at a time")
+        ->check(CLI::Range(1, 1024))
+        ->capture_default_str();
+    cases
+        ->add_option("--threads", cases_args.threads,
+                     "OpenMP threads of each case (default: 1 when --jobs > 1, else all)")
+        ->check(CLI::Range(1, 1024));
+    cases->add_option("--cases-dir", cases_args.cases_dir, "folder of the case files (*.toml)")
+        ->capture_default_str();
+    cases->add_flag("--table-only", cases_args.table_only,
+                    "run nothing: rebuild the table from the runs in --out");
+    cases->add_flag("--quiet", cases_args.quiet, "no progress lines on stderr (passed on)");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (run->parsed())
@@ -229,6 +305,11 @@ int main(int argc, char** argv) {
         if (calibrate_permeability->parsed())
             return command_calibrate_permeability(case_file, out_dir, calibration, threads, quiet,
                                                   overwrite);
+        if (cases->parsed())
+            return command_cases(cases_args);
+    } catch (const hfdem::BatchError& e) {
+        std::cerr << "hfdem: cases: " << e.what() << "\n";
+        return exit_input_error;
     } catch (const hfdem::InputError& e) {
         std::cerr << e.what();
         return exit_input_error;

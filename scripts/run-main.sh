@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds hfdem (Release) and runs the quickstart case into out/quickstart.
+# Builds hfdem (Release) and runs the quickstart case (examples/quickstart.toml, a small
+# hydraulic-fracturing test) into out/quickstart.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -1,0 +1,299 @@
+// `hfdem cases`: the comparison table from the cases' summaries, a batch of two tiny
+// hydrofrac cases run as child processes two at a time, the rerun that skips them, the
+// table rebuilt from finished runs, and the refusal of unknown case names. Also the 12
+// reference case files: each loads, and they differ only where the spec says.
+
+#include "../support/run_hfdem.hpp"
+#include "../support/scratch_directory.hpp"
+#include "io/case_config.hpp"
+#include "scenarios/case_batch.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using hfdem::test::Outcome;
+using hfdem::test::run_hfdem;
+
+namespace {
+
+std::string read(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void write(const fs::path& path, const std::string& text) {
+    fs::create_directories(path.parent_path());
+    std::ofstream(path) << text;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream s(text);
+    std::string line;
+    while (std::getline(s, line))
+        out.push_back(line);
+    return out;
+}
+
+// A tiny hydrofrac case: 24 x 24 mm, r 0.5-1.0 mm (about 250 particles), a 6 mm hole,
+// mass-scaled, R = 2e4 MPa/s and 1 ms of injection: seconds per case. For the batch
+// machinery, not for the physics.
+std::string tiny_hydrofrac(int seed) {
+    return R"(scenario = "hydrofrac"
+[specimen]
+outline = "rectangle"
+width_mm = 24.0
+height_mm = 24.0
+borehole_diameter_mm = 6.0
+radius_min_mm = 0.5
+radius_max_mm = 1.0
+seed = )" + std::to_string(seed) +
+           R"(
+[rock]
+young_modulus_gpa = 84
+stiffness_ratio = 0.7
+tensile_strength_mpa = 21
+shear_strength_mpa = 249
+[time]
+density_scaling = 100.0
+[output]
+interval_steps = 200
+[fluid]
+zero_load_aperture_m = 5.775e-7
+[confinement]
+stress_x_mpa = 10.0
+stress_y_mpa = 5.0
+ramp_steps = 3000
+[injection]
+pressurizing_rate_mpa_s = 20000.0
+max_time_s = 0.001
+)";
+}
+
+} // namespace
+
+TEST(CaseBatchTable, FromSyntheticSummaries) {
+    const fs::path out = hfdem::test::scratch_directory("case-batch", "table");
+    // A finished case with every value.
+    write(out / "A1-low" / "summary.json", R"({"scenario": "hydrofrac", "particles": 6512,
+        "crack_initiation_pressure_mpa": 12.5, "breakdown_pressure_mpa": 17.25,
+        "cracks_tensile": 30, "cracks_shear": 10, "tensile_percent": 75.0,
+        "total_crack_length_mm": 61.5, "fracture_azimuth_deg": 3.25, "wall_time_s": 1234.5,
+        "interrupted": false, "stop_reason": "crack at the specimen's edge"})");
+    // A finished case without any crack: initiation and azimuth are null.
+    write(out / "B1-high" / "summary.json", R"({"particles": 18003,
+        "crack_initiation_pressure_mpa": null, "breakdown_pressure_mpa": 40.0,
+        "cracks_tensile": 0, "cracks_shear": 0, "tensile_percent": null,
+        "total_crack_length_mm": 0.0, "fracture_azimuth_deg": null, "wall_time_s": 20.0,
+        "interrupted": false, "stop_reason": "max_time_s reached"})");
+    // A failed case: no summary, the batch's record of the child's exit.
+    write(out / "A2-low" / "batch.json",
+          R"({"case": "A2-low", "exit_code": 3, "error": "hfdem: run stopped: unstable, step 7"})");
+    // An interrupted case: a partial report.
+    write(out / "A3-low" / "summary.json",
+          R"({"particles": 6400, "interrupted": true, "stop_reason": "SIGINT"})");
+
+    EXPECT_TRUE(hfdem::case_finished(out / "A1-low"));
+    EXPECT_TRUE(hfdem::case_finished(out / "B1-high"));
+    EXPECT_FALSE(hfdem::case_finished(out / "A2-low"));
+    EXPECT_FALSE(hfdem::case_finished(out / "A3-low"));
+    EXPECT_EQ(hfdem::cases_in_output(out),
+              (std::vector<std::string>{"A1-low", "A2-low", "A3-low", "B1-high"}));
+
+    const auto rows = hfdem::write_comparison(out, {"A1-low", "B1-high", "A2-low", "A3-low", "X"});
+    ASSERT_EQ(rows.size(), 5u);
+    EXPECT_EQ(rows[0].status, hfdem::CaseStatus::finished);
+    EXPECT_EQ(*rows[0].particles, 6512);
+    EXPECT_DOUBLE_EQ(*rows[0].initiation_pressure_mpa, 12.5);
+    EXPECT_DOUBLE_EQ(*rows[0].breakdown_pressure_mpa, 17.25);
+    EXPECT_EQ(*rows[0].cracks_tensile, 30);
+    EXPECT_EQ(*rows[0].cracks_shear, 10);
+    EXPECT_FALSE(rows[1].initiation_pressure_mpa.has_value());
+    EXPECT_FALSE(rows[1].fracture_azimuth_deg.has_value());
+    EXPECT_EQ(rows[2].status, hfdem::CaseStatus::failed);
+    EXPECT_NE(rows[2].failure.find("exit 3"), std::string::npos) << rows[2].failure;
+    EXPECT_NE(rows[2].failure.find("unstable, step 7"), std::string::npos) << rows[2].failure;
+    EXPECT_EQ(rows[3].status, hfdem::CaseStatus::interrupted);
+    EXPECT_EQ(rows[4].status, hfdem::CaseStatus::not_run);
+
+    const auto csv = lines(read(out / "comparison.csv"));
+    ASSERT_EQ(csv.size(), 6u);
+    EXPECT_EQ(csv[0], "case,status,particles,initiation_pressure_mpa,breakdown_pressure_mpa,"
+                      "cracks_tensile,cracks_shear,tensile_percent,total_crack_length_mm,"
+                      "fracture_azimuth_deg,wall_time_s,stop_reason,failure");
+    EXPECT_EQ(csv[1],
+              "A1-low,finished,6512,12.5,17.25,30,10,75,61.5,3.25,1234.5,crack at the specimen's "
+              "edge,");
+    EXPECT_EQ(csv[2], "B1-high,finished,18003,,40,0,0,,0,,20,max_time_s reached,");
+    // The failure's message holds a comma: quoted.
+    EXPECT_EQ(csv[3], "A2-low,failed,,,,,,,,,,,\"exit 3: hfdem: run stopped: unstable, step 7\"");
+    EXPECT_EQ(csv[5], "X,not run,,,,,,,,,,,");
+
+    const std::string md = read(out / "comparison.md");
+    EXPECT_NE(md.find("| A1-low | finished | 6512 | 12.50 | 17.25 | 30 | 10 | 75.0 | 61.5 | 3.2 | "
+                      "1234.5 | crack at the specimen's edge |"),
+              std::string::npos)
+        << md;
+    EXPECT_NE(md.find("| B1-high | finished | 18003 | - | 40.00 | 0 | 0 | - | 0.0 | - | 20.0 |"),
+              std::string::npos)
+        << md;
+    EXPECT_NE(md.find("| A2-low | failed: exit 3: hfdem: run stopped: unstable, step 7 |"),
+              std::string::npos)
+        << md;
+}
+
+TEST(CaseBatchTable, SelectsNamedCasesAndRefusesUnknownOnes) {
+    const std::vector<hfdem::BatchCase> all = {{"A1-low", "a"}, {"A1-high", "b"}, {"B1-low", "c"}};
+    EXPECT_EQ(hfdem::select_cases(all, {}).size(), 3u);
+    const auto chosen = hfdem::select_cases(all, hfdem::split_case_names("B1-low, A1-low,"));
+    ASSERT_EQ(chosen.size(), 2u);
+    EXPECT_EQ(chosen[0].name, "A1-low"); // in the order of the folder
+    EXPECT_EQ(chosen[1].name, "B1-low");
+    try {
+        hfdem::select_cases(all, {"A1-low", "C9-low"});
+        FAIL() << "an unknown name was accepted";
+    } catch (const hfdem::BatchError& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find("'C9-low'"), std::string::npos) << message;
+        EXPECT_NE(message.find("A1-low, A1-high, B1-low"), std::string::npos) << message;
+    }
+}
+
+TEST(CaseBatchCli, TwoTinyCasesRunTwoAtATimeThenAreSkipped) {
+    const fs::path dir = hfdem::test::scratch_directory("case-batch", "run");
+    write(dir / "cases" / "tiny-1.toml", tiny_hydrofrac(1));
+    write(dir / "cases" / "tiny-2.toml", tiny_hydrofrac(2));
+    const fs::path out = dir / "out";
+    const std::string args =
+        "cases --out " + out.string() + " --cases-dir " + (dir / "cases").string() + " --jobs 2";
+    const Outcome o = run_hfdem(args + " --quiet");
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+
+    for (const char* name : {"tiny-1", "tiny-2"}) {
+        EXPECT_TRUE(hfdem::case_finished(out / name)) << name;
+        const auto record = nlohmann::json::parse(read(out / name / "batch.json"));
+        EXPECT_EQ(record["exit_code"], 0);
+        EXPECT_EQ(record["threads"], 1); // the default with --jobs 2
+        const auto summary = nlohmann::json::parse(read(out / name / "summary.json"));
+        EXPECT_EQ(summary["threads"], 1);
+    }
+    const auto csv = lines(read(out / "comparison.csv"));
+    ASSERT_EQ(csv.size(), 3u) << read(out / "comparison.csv");
+    EXPECT_EQ(csv[1].rfind("tiny-1,finished,", 0), 0u) << csv[1];
+    EXPECT_EQ(csv[2].rfind("tiny-2,finished,", 0), 0u) << csv[2];
+    const std::string md = read(out / "comparison.md");
+    EXPECT_NE(md.find("| tiny-1 | finished |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| tiny-2 | finished |"), std::string::npos) << md;
+    // The two packings differ (seeds 1 and 2), so the batch ran both cases.
+    const auto s1 = nlohmann::json::parse(read(out / "tiny-1" / "summary.json"));
+    const auto s2 = nlohmann::json::parse(read(out / "tiny-2" / "summary.json"));
+    EXPECT_GT(s1["particles"].get<int>(), 100);
+    EXPECT_NE(s1["porosity"], s2["porosity"]);
+
+    // A rerun skips both: their reports stay as they were.
+    const std::string summary_before = read(out / "tiny-1" / "summary.json");
+    const Outcome again = run_hfdem(args);
+    ASSERT_EQ(again.exit_code, 0) << again.output;
+    EXPECT_NE(again.output.find("tiny-1: finished before, skipped"), std::string::npos)
+        << again.output;
+    EXPECT_NE(again.output.find("tiny-2: finished before, skipped"), std::string::npos)
+        << again.output;
+    EXPECT_EQ(read(out / "tiny-1" / "summary.json"), summary_before);
+
+    // The table again from the finished runs alone, with and without --only.
+    fs::remove(out / "comparison.md");
+    fs::remove(out / "comparison.csv");
+    const Outcome table = run_hfdem("cases --table-only --quiet --out " + out.string());
+    ASSERT_EQ(table.exit_code, 0) << table.output;
+    EXPECT_EQ(lines(read(out / "comparison.csv")), csv);
+    EXPECT_NE(table.output.find("| tiny-2 | finished |"), std::string::npos) << table.output;
+    const Outcome one = run_hfdem("cases --table-only --quiet --only tiny-2 --out " + out.string());
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    EXPECT_EQ(lines(read(out / "comparison.csv")).size(), 2u);
+
+    // An unfinished case (its summary removed) is run again, the finished one skipped.
+    fs::remove(out / "tiny-2" / "summary.json");
+    const Outcome resume = run_hfdem(args);
+    ASSERT_EQ(resume.exit_code, 0) << resume.output;
+    EXPECT_NE(resume.output.find("tiny-1: finished before, skipped"), std::string::npos)
+        << resume.output;
+    EXPECT_NE(resume.output.find("tiny-2: started"), std::string::npos) << resume.output;
+    EXPECT_TRUE(hfdem::case_finished(out / "tiny-2"));
+}
+
+TEST(CaseBatchCli, AFailedCaseIsInTheTableWithItsFailure) {
+    const fs::path dir = hfdem::test::scratch_directory("case-batch", "failed");
+    // Valid TOML, but no hydrofrac case: `hfdem run` refuses it with exit code 2.
+    write(dir / "cases" / "broken.toml", "scenario = \"hydrofrac\"\n");
+    const fs::path out = dir / "out";
+    const Outcome o = run_hfdem("cases --quiet --out " + out.string() + " --cases-dir " +
+                                (dir / "cases").string());
+    EXPECT_EQ(o.exit_code, 3) << o.output;
+    const auto csv = lines(read(out / "comparison.csv"));
+    ASSERT_EQ(csv.size(), 2u);
+    EXPECT_EQ(csv[1].rfind("broken,failed,", 0), 0u) << csv[1];
+    EXPECT_NE(csv[1].find("exit 2"), std::string::npos) << csv[1];
+    EXPECT_NE(csv[1].find("missing required key"), std::string::npos) << csv[1];
+}
+
+TEST(CaseBatchCli, UnknownOnlyNameFailsWithTheList) {
+    const fs::path out = hfdem::test::scratch_directory("case-batch", "unknown") / "out";
+    const Outcome o =
+        run_hfdem("cases --out " + out.string() + " --cases-dir " + std::string(HFDEM_SOURCE_DIR) +
+                  "/examples/reference --only A1-low,Z9-low");
+    EXPECT_EQ(o.exit_code, 2) << o.output;
+    EXPECT_NE(o.output.find("'Z9-low'"), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find("A1-high, A1-low, A2-high, A2-low, A3-high, A3-low, B1-high, "
+                            "B1-low, B2-high, B2-low, B3-high, B3-low"),
+              std::string::npos)
+        << o.output;
+    EXPECT_FALSE(fs::exists(out)); // nothing ran, nothing written
+}
+
+TEST(ReferenceCases, TwelveCasesDifferOnlyInModelPackingAndFluid) {
+    const fs::path dir = fs::path(HFDEM_SOURCE_DIR) / "examples" / "reference";
+    std::set<std::uint64_t> seeds_a, seeds_b;
+    int count = 0;
+    for (const char* model : {"A", "B"})
+        for (int packing = 1; packing <= 3; ++packing)
+            for (const char* fluid : {"low", "high"}) {
+                const std::string name = std::string(model) + std::to_string(packing) + "-" + fluid;
+                const hfdem::CaseConfig c =
+                    hfdem::load_case_file((dir / (name + ".toml")).string());
+                ++count;
+                const bool a = std::string(model) == "A";
+                EXPECT_EQ(c.scenario, hfdem::ScenarioKind::hydrofrac) << name;
+                EXPECT_EQ(c.packing.seed, static_cast<std::uint64_t>(packing)) << name;
+                (a ? seeds_a : seeds_b).insert(c.packing.seed);
+                EXPECT_DOUBLE_EQ(c.packing.radius_min, 0.5e-3) << name;
+                EXPECT_DOUBLE_EQ(c.packing.radius_max, a ? 2.5e-3 : 1.0e-3) << name;
+                EXPECT_DOUBLE_EQ(c.rock.young_modulus, a ? 66e9 : 84e9) << name;
+                EXPECT_DOUBLE_EQ(c.rock.stiffness_ratio, a ? 0.55 : 0.7) << name;
+                EXPECT_DOUBLE_EQ(c.rock.tensile_strength, a ? 15.8e6 : 21e6) << name;
+                EXPECT_DOUBLE_EQ(c.rock.shear_strength, a ? 157.5e6 : 249e6) << name;
+                EXPECT_DOUBLE_EQ(c.fluid.channel.zero_load_aperture, a ? 7.028e-7 : 5.775e-7)
+                    << name;
+                EXPECT_DOUBLE_EQ(c.fluid.fluid.viscosity, std::string(fluid) == "low" ? 1e-4 : 0.1)
+                    << name;
+                EXPECT_DOUBLE_EQ(c.fluid.fluid.bulk_modulus, 2e9) << name;
+                EXPECT_DOUBLE_EQ(c.confinement.stress_x, 10e6) << name;
+                EXPECT_DOUBLE_EQ(c.confinement.stress_y, 5e6) << name;
+                EXPECT_DOUBLE_EQ(c.time.density_scaling, 1.0) << name;
+                // The same rate for all 12: the default.
+                EXPECT_DOUBLE_EQ(c.injection.pressurizing_rate,
+                                 hfdem::InjectionConfig{}.pressurizing_rate)
+                    << name;
+            }
+    EXPECT_EQ(count, 12);
+    EXPECT_EQ(seeds_a.size(), 3u);
+    EXPECT_EQ(seeds_b.size(), 3u);
+}
