@@ -297,3 +297,13 @@ TEST(ReferenceCases, TwelveCasesDifferOnlyInModelPackingAndFluid) {
     EXPECT_EQ(seeds_a.size(), 3u);
     EXPECT_EQ(seeds_b.size(), 3u);
 }
+
+TEST(ReferenceCases, TheQuickstartIsASmallHydrofracCaseAndTheUcsOneIsKept) {
+    const fs::path dir = fs::path(HFDEM_SOURCE_DIR) / "examples";
+    const hfdem::CaseConfig quick = hfdem::load_case_file((dir / "quickstart.toml").string());
+    EXPECT_EQ(quick.scenario, hfdem::ScenarioKind::hydrofrac);
+    EXPECT_DOUBLE_EQ(quick.confinement.stress_x, 10e6);
+    EXPECT_DOUBLE_EQ(quick.confinement.stress_y, 5e6);
+    const hfdem::CaseConfig ucs = hfdem::load_case_file((dir / "ucs-small.toml").string());
+    EXPECT_EQ(ucs.scenario, hfdem::ScenarioKind::ucs);
+}
