@@ -25,6 +25,18 @@ find_package(OpenMP REQUIRED)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_compile_options(-Wall -Wextra -Werror -Wpedantic)
+# Link-time optimisation for Release: the pair-force laws (mechanics/*.cpp) inline into the
+# step's loops (about +15-20 % particle-steps/s in bench_mechanics; docs/performance.md).
+option(HFDEM_LTO "Link-time optimisation in Release builds" ON)
+if(HFDEM_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT HFDEM_SANITIZE)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT hfdem_ipo_supported OUTPUT hfdem_ipo_output LANGUAGES CXX)
+  if(hfdem_ipo_supported)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  else()
+    message(STATUS "hfdem: no link-time optimisation: ${hfdem_ipo_output}")
+  endif()
+endif()
 if(HFDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
