@@ -1,0 +1,170 @@
+// The problem of the peer comparison (bench/peers/): the model-B specimen of
+// bench_mechanics (200 x 200 mm, 20 mm hole, r 0.5-1.0 mm, E_p 84 GPa, alpha 0.7,
+// density 2620), bonded, without walls or gravity, with unbreakable bonds and small
+// seeded random initial velocities so that every step has work to do.
+//
+//   peer_problem [--steps S] [--threads T] [--write FILE] [--speed V] [--no-run]
+//
+// --write FILE writes the problem as a neutral text file that the peers' input
+// generators (bench/peers/make_inputs.py) read, so that every code runs the same
+// particles and bonds:
+//   hfdem-peer-problem 1
+//   density RHO / thickness T / young_modulus E / stiffness_ratio ALPHA /
+//   friction MU / damping_beta BETA / time_step DT / contact_normal_stiffness KN /
+//   contact_shear_stiffness KS        (one "name value" per line; KN, KS: bond means)
+//   particles N                       then N lines: x y r mass vx vy
+//   bonds M                           then M lines: i j L0 k_n k_s k_theta
+// (SI units, 0-based particle indices, mass = rho pi r^2 t.) Unless --no-run, it then
+// runs S mechanics steps on T threads and prints one JSON line:
+//   {"code": "hfdem", "particles": N, "threads": T, "steps": S, "bonds": M,
+//    "time_step": DT, "seconds": X, "particle_steps_per_s": Y}
+// Only the stepping loop is timed: the packing, the bonding and the first neighbour
+// build (done by the stable time step estimate) are set-up.
+#include "core/random.hpp"
+#include "io/case_config.hpp"
+#include "scenarios/specimen_setup.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <omp.h>
+#include <string>
+#include <string_view>
+
+using namespace hfdem;
+
+namespace {
+
+struct Options {
+    std::int64_t steps = 2000;
+    int threads = 1;
+    std::string write_path;
+    double speed = 0.05; // m/s: largest initial speed of a particle
+    bool run = true;
+};
+
+Options parse(int argc, char** argv) {
+    Options o;
+    for (int k = 1; k < argc; ++k) {
+        const std::string_view a = argv[k];
+        const bool has_value = k + 1 < argc;
+        if (a == "--steps" && has_value)
+            o.steps = std::atoll(argv[++k]);
+        else if (a == "--threads" && has_value)
+            o.threads = std::atoi(argv[++k]);
+        else if (a == "--write" && has_value)
+            o.write_path = argv[++k];
+        else if (a == "--speed" && has_value)
+            o.speed = std::atof(argv[++k]);
+        else if (a == "--no-run")
+            o.run = false;
+        else {
+            std::cerr << "usage: peer_problem [--steps S] [--threads T] [--write FILE] "
+                         "[--speed V] [--no-run]\n";
+            std::exit(2);
+        }
+    }
+    if (o.steps < 1 || o.threads < 1) {
+        std::cerr << "peer_problem: --steps and --threads must be >= 1\n";
+        std::exit(2);
+    }
+    return o;
+}
+
+CaseConfig model_b() {
+    CaseConfig config;
+    config.packing.shape.outline = SpecimenShape::Outline::rectangle;
+    config.packing.shape.width = 0.2;
+    config.packing.shape.height = 0.2;
+    config.packing.shape.borehole_diameter = 0.02;
+    config.packing.radius_min = 0.5e-3;
+    config.packing.radius_max = 1.0e-3;
+    config.rock.young_modulus = 84e9;
+    config.rock.stiffness_ratio = 0.7;
+    // Unbreakable bonds: the comparison is of the bonded mechanics step.
+    config.rock.tensile_strength = 1e30;
+    config.rock.shear_strength = 1e30;
+    return config;
+}
+
+void write_problem(const std::string& path, const CaseConfig& config, const Simulation& sim) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) {
+        std::cerr << "peer_problem: cannot write " << path << "\n";
+        std::exit(1);
+    }
+    const Particles& p = sim.particles();
+    const Bonds& bonds = sim.bonds();
+    double kn_sum = 0.0, ks_sum = 0.0;
+    for (const Bond& b : bonds) {
+        kn_sum += b.normal_stiffness;
+        ks_sum += b.shear_stiffness;
+    }
+    const double count = static_cast<double>(bonds.size());
+    std::fprintf(f, "hfdem-peer-problem 1\n");
+    std::fprintf(f, "density %.17g\n", config.rock.density);
+    std::fprintf(f, "thickness %.17g\n", config.rock.thickness);
+    std::fprintf(f, "young_modulus %.17g\n", config.rock.young_modulus);
+    std::fprintf(f, "stiffness_ratio %.17g\n", config.rock.stiffness_ratio);
+    std::fprintf(f, "friction %.17g\n", config.rock.friction);
+    std::fprintf(f, "damping_beta %.17g\n", config.damping.beta);
+    std::fprintf(f, "time_step %.17g\n", sim.time_step());
+    std::fprintf(f, "contact_normal_stiffness %.17g\n", kn_sum / count);
+    std::fprintf(f, "contact_shear_stiffness %.17g\n", ks_sum / count);
+    std::fprintf(f, "particles %zu\n", p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+        std::fprintf(f, "%.17g %.17g %.17g %.17g %.17g %.17g\n", p.position[k].x, p.position[k].y,
+                     p.radius[k], p.mass[k], p.velocity[k].x, p.velocity[k].y);
+    std::fprintf(f, "bonds %zu\n", bonds.size());
+    for (const Bond& b : bonds)
+        std::fprintf(f, "%d %d %.17g %.17g %.17g %.17g\n", b.i, b.j, b.rest_distance,
+                     b.normal_stiffness, b.shear_stiffness, b.rotational_stiffness);
+    std::fclose(f);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const Options options = parse(argc, argv);
+    omp_set_num_threads(options.threads);
+
+    const CaseConfig config = model_b();
+    Specimen specimen = build_specimen(config, {false, false, false, false});
+    Simulation& sim = *specimen.simulation;
+
+    // Seeded random initial velocities, uniform in the disk of radius `speed`.
+    Particles& particles = sim.particles();
+    Random random(12345);
+    for (auto& v : particles.velocity) {
+        const double speed = options.speed * std::sqrt(random.uniform());
+        const double angle = 2.0 * std::numbers::pi * random.uniform();
+        v = {speed * std::cos(angle), speed * std::sin(angle)};
+    }
+
+    if (!options.write_path.empty())
+        write_problem(options.write_path, config, sim);
+    if (!options.run)
+        return 0;
+
+    const auto start = std::chrono::steady_clock::now();
+    sim.run(options.steps);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    nlohmann::ordered_json line;
+    line["code"] = "hfdem";
+    line["particles"] = particles.size();
+    line["threads"] = options.threads;
+    line["steps"] = options.steps;
+    line["bonds"] = sim.bonds().size();
+    line["time_step"] = sim.time_step();
+    line["seconds"] = seconds;
+    line["particle_steps_per_s"] =
+        static_cast<double>(particles.size()) * static_cast<double>(options.steps) / seconds;
+    std::cout << line.dump() << std::endl;
+    return sim.intact_bond_count() == sim.bonds().size() ? 0 : 3;
+}
