@@ -3,7 +3,7 @@
 // density 2620), bonded, without walls or gravity, with unbreakable bonds and small
 // seeded random initial velocities so that every step has work to do.
 //
-//   peer_problem [--steps S] [--threads T] [--write FILE] [--speed V] [--no-run]
+//   peer_problem [--steps S] [--threads T] [--repeats R] [--write FILE] [--speed V] [--no-run]
 //
 // --write FILE writes the problem as a neutral text file that the peers' input
 // generators (bench/peers/make_inputs.py) read, so that every code runs the same
@@ -15,15 +15,18 @@
 //   particles N                       then N lines: x y r mass vx vy
 //   bonds M                           then M lines: i j L0 k_n k_s k_theta
 // (SI units, 0-based particle indices, mass = rho pi r^2 t.) Unless --no-run, it then
-// runs S mechanics steps on T threads and prints one JSON line:
+// runs S mechanics steps on T threads, R times from the same initial state (default
+// 1), and prints one JSON line:
 //   {"code": "hfdem", "particles": N, "threads": T, "steps": S, "bonds": M,
-//    "time_step": DT, "seconds": X, "particle_steps_per_s": Y}
-// Only the stepping loop is timed: the packing, the bonding and the first neighbour
-// build (done by the stable time step estimate) are set-up.
+//    "time_step": DT, "seconds": [X...], "particle_steps_per_s": Y}
+// with Y from the fastest of the R runs. Only the stepping loop is timed: the packing,
+// the bonding and the first neighbour build (done by the stable time step estimate)
+// are set-up.
 #include "core/random.hpp"
 #include "io/case_config.hpp"
 #include "scenarios/specimen_setup.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +37,7 @@
 #include <omp.h>
 #include <string>
 #include <string_view>
+#include <vector>
 
 using namespace hfdem;
 
@@ -42,6 +46,7 @@ namespace {
 struct Options {
     std::int64_t steps = 2000;
     int threads = 1;
+    int repeats = 1;
     std::string write_path;
     double speed = 0.05; // m/s: largest initial speed of a particle
     bool run = true;
@@ -56,6 +61,8 @@ Options parse(int argc, char** argv) {
             o.steps = std::atoll(argv[++k]);
         else if (a == "--threads" && has_value)
             o.threads = std::atoi(argv[++k]);
+        else if (a == "--repeats" && has_value)
+            o.repeats = std::atoi(argv[++k]);
         else if (a == "--write" && has_value)
             o.write_path = argv[++k];
         else if (a == "--speed" && has_value)
@@ -63,13 +70,14 @@ Options parse(int argc, char** argv) {
         else if (a == "--no-run")
             o.run = false;
         else {
-            std::cerr << "usage: peer_problem [--steps S] [--threads T] [--write FILE] "
+            std::cerr << "usage: peer_problem [--steps S] [--threads T] [--repeats R] "
+                         "[--write FILE] "
                          "[--speed V] [--no-run]\n";
             std::exit(2);
         }
     }
-    if (o.steps < 1 || o.threads < 1) {
-        std::cerr << "peer_problem: --steps and --threads must be >= 1\n";
+    if (o.steps < 1 || o.threads < 1 || o.repeats < 1) {
+        std::cerr << "peer_problem: --steps, --threads and --repeats must be >= 1\n";
         std::exit(2);
     }
     return o;
@@ -126,45 +134,58 @@ void write_problem(const std::string& path, const CaseConfig& config, const Simu
     std::fclose(f);
 }
 
+// The specimen of the problem with its seeded random initial velocities, uniform in
+// the disk of radius `speed`.
+Specimen make_problem(const CaseConfig& config, double speed_limit) {
+    Specimen specimen = build_specimen(config, {false, false, false, false});
+    Random random(12345);
+    for (auto& v : specimen.simulation->particles().velocity) {
+        const double speed = speed_limit * std::sqrt(random.uniform());
+        const double angle = 2.0 * std::numbers::pi * random.uniform();
+        v = {speed * std::cos(angle), speed * std::sin(angle)};
+    }
+    return specimen;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
     const Options options = parse(argc, argv);
     omp_set_num_threads(options.threads);
-
     const CaseConfig config = model_b();
-    Specimen specimen = build_specimen(config, {false, false, false, false});
-    Simulation& sim = *specimen.simulation;
 
-    // Seeded random initial velocities, uniform in the disk of radius `speed`.
-    Particles& particles = sim.particles();
-    Random random(12345);
-    for (auto& v : particles.velocity) {
-        const double speed = options.speed * std::sqrt(random.uniform());
-        const double angle = 2.0 * std::numbers::pi * random.uniform();
-        v = {speed * std::cos(angle), speed * std::sin(angle)};
+    std::vector<double> seconds;
+    std::size_t particles = 0, bonds = 0;
+    double time_step = 0.0;
+    bool intact = true;
+    for (int r = 0; r < options.repeats; ++r) {
+        Specimen specimen = make_problem(config, options.speed);
+        Simulation& sim = *specimen.simulation;
+        if (r == 0 && !options.write_path.empty())
+            write_problem(options.write_path, config, sim);
+        if (!options.run)
+            return 0;
+        particles = sim.particles().size();
+        bonds = sim.bonds().size();
+        time_step = sim.time_step();
+        const auto start = std::chrono::steady_clock::now();
+        sim.run(options.steps);
+        seconds.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        intact = intact && sim.intact_bond_count() == bonds;
     }
-
-    if (!options.write_path.empty())
-        write_problem(options.write_path, config, sim);
-    if (!options.run)
-        return 0;
-
-    const auto start = std::chrono::steady_clock::now();
-    sim.run(options.steps);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double best = *std::min_element(seconds.begin(), seconds.end());
 
     nlohmann::ordered_json line;
     line["code"] = "hfdem";
-    line["particles"] = particles.size();
+    line["particles"] = particles;
     line["threads"] = options.threads;
     line["steps"] = options.steps;
-    line["bonds"] = sim.bonds().size();
-    line["time_step"] = sim.time_step();
+    line["bonds"] = bonds;
+    line["time_step"] = time_step;
     line["seconds"] = seconds;
     line["particle_steps_per_s"] =
-        static_cast<double>(particles.size()) * static_cast<double>(options.steps) / seconds;
+        static_cast<double>(particles) * static_cast<double>(options.steps) / best;
     std::cout << line.dump() << std::endl;
-    return sim.intact_bond_count() == sim.bonds().size() ? 0 : 3;
+    return intact ? 0 : 3;
 }
