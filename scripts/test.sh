@@ -9,6 +9,7 @@ jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs" -L 'unit|validation'
+bench/peers/run --smoke >/dev/null # the peer comparison's script, hfdem's part only
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHFDEM_SANITIZE=ON -DHFDEM_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j "$jobs" --target hfdem_unit_tests hfdem
 ctest --test-dir build-asan --output-on-failure -j "$jobs" -L unit

@@ -163,7 +163,8 @@ import os
 import sys
 import time
 
-from esys.lsm import LsmMpi, RotSphere, RotBondPrms, RotFrictionPrms
+from esys.lsm import (InteractionScalarFieldSaverPrms, LsmMpi, ParticleScalarFieldSaverPrms,
+                      RotBondPrms, RotFrictionPrms, RotSphere)
 from esys.lsm.geometry import TaggedIdConnection
 from esys.lsm.util import BoundingBox, Vec3
 
@@ -192,27 +193,42 @@ huge = 1e30  # unbreakable bonds
 classes = [
 {group_lines}
 ]
-for tag, kn, ks, kr in classes:
-    sim.createInteractionGroup(RotBondPrms(name="bonds%d" % tag, normalK=kn, shearK=ks,
-                                           torsionK=kr, bendingK=kr, normalBrkForce=huge,
-                                           shearBrkForce=huge, torsionBrkForce=huge,
-                                           bendingBrkForce=huge, tag=tag, scaling=False))
-connections = []
+connections = []  # before the bond groups: a group takes the connections of its tag
 with open(os.path.join(here, "bonds.txt")) as f:
     for line in f:
         i, j, tag = map(int, line.split())
         connections.append(TaggedIdConnection(i, j, tag))
 sim.createConnections(connections)
+for tag, kn, ks, kr in classes:
+    sim.createInteractionGroup(RotBondPrms(name="bonds%d" % tag, normalK=kn, shearK=ks,
+                                           torsionK=kr, bendingK=kr, normalBrkForce=huge,
+                                           shearBrkForce=huge, torsionBrkForce=huge,
+                                           bendingBrkForce=huge, tag=tag, scaling=False))
 sim.createInteractionGroup(RotFrictionPrms(name="friction", normalK={problem.contact_normal_stiffness!r},
                                            dynamicMu={problem.friction!r}, staticMu={problem.friction!r},
                                            shearK={problem.contact_shear_stiffness!r}, scaling=False))
 for tag, *_ignored in classes:
     sim.createExclusion("bonds%d" % tag, "friction")
 
+# Checks, written on the first and the last step only: the kinetic energy and the
+# number of bonds (bonds_count.dat: one sum over the classes per line).
+sim.createFieldSaver(ParticleScalarFieldSaverPrms(fieldName="e_kin", fileName="e_kin.dat",
+                                                  fileFormat="SUM", beginTimeStep=1,
+                                                  endTimeStep=steps, timeStepIncr=steps - 1))
+for tag, *_ignored in classes:
+    sim.createFieldSaver(InteractionScalarFieldSaverPrms(
+        interactionName="bonds%d" % tag, fieldName="count", fileName="bonds%d_count.dat" % tag,
+        fileFormat="SUM", beginTimeStep=1, endTimeStep=steps, timeStepIncr=steps - 1))
+
 start = time.perf_counter()
 sim.run()
 seconds = time.perf_counter() - start
 print("PEER_TIMING steps=%d seconds=%.6f" % (steps, seconds), flush=True)
+bonds = 0
+for tag, *_ignored in classes:
+    with open("bonds%d_count.dat" % tag) as f:
+        bonds += int(round(float(f.read().split()[-1])))
+print("PEER_INFO bonds=%d intact_bonds=%d" % (len(connections), bonds), flush=True)
 os._exit(0)  # a second run() or exit() hangs in this build: force the exit
 """)
 
