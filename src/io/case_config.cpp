@@ -79,8 +79,10 @@ std::string join_quoted(const std::vector<std::string>& items, const char* open,
 constexpr std::size_t longest_key_shown = 100;
 
 std::string truncate(std::string text, std::size_t limit = 60) {
-    if (text.size() > limit)
-        text = text.substr(0, limit) + "...";
+    if (text.size() > limit) {
+        text.resize(limit);
+        text.append("...");
+    }
     return text;
 }
 
@@ -280,8 +282,10 @@ class Loader {
 
     void report(int line, std::string key, std::string message) {
         // No real key is that long; a garbage file's must not fill the terminal.
-        if (key.size() > longest_key_shown)
-            key = truncate(std::move(key), longest_key_shown);
+        if (key.size() > longest_key_shown) { // in place: GCC 12's LTO misfires
+            key.resize(longest_key_shown);    // -Wstringop-overflow on a moved string
+            key.append("...");
+        }
         issues_.push_back({file_, line, std::move(key), std::move(message)});
     }
 
