@@ -3,6 +3,7 @@
 // the far-field stresses (10, 5) MPa, mapped at 1 mm and compared with Kirsch at 2, 3 and
 // 4 hole radii along the x and y axes. docs/stress-maps.md records the measured errors.
 
+#include "analysis/kirsch_comparison.hpp"
 #include "analysis/particle_stress.hpp"
 #include "analysis/stress_map.hpp"
 #include "core/constants.hpp"
@@ -50,26 +51,9 @@ CaseConfig kirsch_case() {
     return config;
 }
 
-struct Polar {
-    double r; // sigma_r
-    double t; // sigma_theta
-};
-
-// Kirsch (plane, infinite plate, traction-free hole of radius a, far field sx along x and
-// sy along y; linear, so the compression-positive sign carries through), theta from +x.
-Polar kirsch(double r, double theta) {
-    const double q = a * a / (r * r);
-    const double mean = 0.5 * (stress_x + stress_y), dev = 0.5 * (stress_x - stress_y);
-    const double c = std::cos(2.0 * theta);
-    return {mean * (1.0 - q) + dev * (1.0 - 4.0 * q + 3.0 * q * q) * c,
-            mean * (1.0 + q) - dev * (1.0 + 3.0 * q * q) * c};
-}
-
-// The polar components of a Cartesian tensor at angle theta.
-Polar polar(const StressTensor& s, double theta) {
-    const double c = std::cos(theta), n = std::sin(theta);
-    return {s.sxx * c * c + s.syy * n * n + 2.0 * s.sxy * n * c,
-            s.sxx * n * n + s.syy * c * c - 2.0 * s.sxy * n * c};
+// The hole and the far field of Kirsch's solution (analysis/kirsch_comparison.hpp).
+KirschProblem kirsch_problem() {
+    return {{0.5 * width, 0.5 * width}, a, stress_x, stress_y};
 }
 
 Vec2 centre() {
@@ -188,50 +172,30 @@ void check_against_kirsch(const Simulation& sim) {
     };
     for (const Case c : {Case{1.0, 2.5e6, 1.3e6}, Case{0.5, 2.5e6, 0.9e6}}) {
         const StressMap m = map(sim, c.weight);
-        double sum_squares = 0.0;
-        int values = 0;
+        const KirschComparison comparison = compare_with_kirsch(m, kirsch_problem());
         double hoop_at_2a[2] = {0.0, 0.0}, kirsch_hoop_at_2a[2] = {0.0, 0.0}; // x, y axis
-        for (const double radii : {2.0, 3.0, 4.0}) {
-            for (const bool y_axis : {false, true}) {
-                double dem_r = 0.0, dem_t = 0.0, k_r = 0.0, k_t = 0.0;
-                int n = 0;
-                for (std::int32_t iy = 0; iy < m.grid.ny; ++iy)
-                    for (std::int32_t ix = 0; ix < m.grid.nx; ++ix) {
-                        const Vec2 d = m.grid.point(ix, iy) - centre();
-                        const double r = norm(d), theta = std::atan2(d.y, d.x);
-                        // Angle to the axis, either side: |sin| or |cos| of theta.
-                        const double off = std::asin(
-                            std::min(1.0, std::abs(y_axis ? std::cos(theta) : std::sin(theta))));
-                        if (std::abs(r - radii * a) > 0.25 * a || off > pi / 12.0)
-                            continue;
-                        const StressMapPoint& p = m.at(ix, iy);
-                        ASSERT_TRUE(p.valid) << "map point at r = " << r / a << " a";
-                        const Polar s = polar(p.stress, theta), k = kirsch(r, theta);
-                        dem_r += s.r;
-                        dem_t += s.t;
-                        k_r += k.r;
-                        k_t += k.t;
-                        ++n;
-                    }
-                ASSERT_GT(n, 40);
-                dem_r /= n, dem_t /= n, k_r /= n, k_t /= n;
-                std::printf("weight %.1f, %.0f a on %s (%d points): sigma_r %6.3f (Kirsch %6.3f, "
-                            "%+.3f)  sigma_theta %6.3f (Kirsch %6.3f, %+.3f) MPa\n",
-                            c.weight, radii, y_axis ? "y" : "x", n, dem_r / 1e6, k_r / 1e6,
-                            (dem_r - k_r) / 1e6, dem_t / 1e6, k_t / 1e6, (dem_t - k_t) / 1e6);
-                EXPECT_NEAR(dem_r, k_r, c.max_error) << "sigma_r at " << radii << " a";
-                EXPECT_NEAR(dem_t, k_t, c.max_error) << "sigma_theta at " << radii << " a";
-                sum_squares += (dem_r - k_r) * (dem_r - k_r) + (dem_t - k_t) * (dem_t - k_t);
-                values += 2;
-                if (radii == 2.0) {
-                    hoop_at_2a[y_axis ? 1 : 0] = dem_t;
-                    kirsch_hoop_at_2a[y_axis ? 1 : 0] = k_t;
-                }
+        for (const KirschSector& k : comparison.sectors) {
+            const double radii = k.radius_factor;
+            const bool y_axis = k.y_axis;
+            const int n = k.points;
+            EXPECT_EQ(k.invalid_points, 0) << "at " << radii << " a";
+            ASSERT_GT(n, 40);
+            std::printf("weight %.1f, %.0f a on %s (%d points): sigma_r %6.3f (Kirsch %6.3f, "
+                        "%+.3f)  sigma_theta %6.3f (Kirsch %6.3f, %+.3f) MPa\n",
+                        c.weight, radii, y_axis ? "y" : "x", n, k.map.r / 1e6, k.kirsch.r / 1e6,
+                        (k.map.r - k.kirsch.r) / 1e6, k.map.t / 1e6, k.kirsch.t / 1e6,
+                        (k.map.t - k.kirsch.t) / 1e6);
+            EXPECT_NEAR(k.map.r, k.kirsch.r, c.max_error) << "sigma_r at " << radii << " a";
+            EXPECT_NEAR(k.map.t, k.kirsch.t, c.max_error) << "sigma_theta at " << radii << " a";
+            if (radii == 2.0) {
+                hoop_at_2a[y_axis ? 1 : 0] = k.map.t;
+                kirsch_hoop_at_2a[y_axis ? 1 : 0] = k.kirsch.t;
             }
         }
-        const double rms = std::sqrt(sum_squares / values);
+        EXPECT_EQ(comparison.values, 12);
+        const double rms = comparison.rms_error;
         std::printf("weight %.1f: rms error %.3f MPa over %d values\n", c.weight, rms / 1e6,
-                    values);
+                    comparison.values);
         EXPECT_LT(rms, c.rms_error) << "weight " << c.weight;
         // The concentration itself: at 2 a Kirsch's hoop stress on the y axis exceeds the one
         // on the x axis by 5.69 MPa (sector means 12.20 and 6.52); the map must show it within
