@@ -6,6 +6,7 @@
 #include "hfdem/version.hpp"
 #include "io/checkpoint.hpp"
 #include "scenarios/confinement.hpp"
+#include "scenarios/scenario_progress.hpp"
 #include "scenarios/specimen_setup.hpp"
 #include "simulation/numerical_guard.hpp"
 
@@ -119,16 +120,15 @@ ScenarioResult run_permeability(const CaseConfig& config, const RunOptions& opti
     omp_set_num_threads(options.threads);
     Specimen specimen = build_specimen(config, confinement_walls(config));
     Simulation& sim = *specimen.simulation;
-    const auto say = [&](const std::string& line) {
-        if (!options.quiet)
-            std::cerr << "[permeability] " << line << "\n";
-    };
+    ProgressLine progress = ProgressLine::for_stderr("permeability", options.quiet);
+    const auto say = [&](const std::string& line) { progress.message(line); };
     say(fmt::format("{} particles, {} bonds, dt = {:.3g} s", sim.particles().size(),
                     sim.bonds().size(), sim.time_step()));
 
     ScenarioResult r;
     const ConfinementOutcome confinement =
-        confine_specimen(sim, config.confinement, options.stop_signal);
+        confine_specimen(sim, config.confinement,
+                         confinement_progress_hook(progress, sim, start, options.stop_signal));
     if (confinement.steps > 0)
         say(fmt::format("confined in {} steps (walls within {:.2g} % of their targets)",
                         confinement.steps, 100.0 * confinement.worst_relative_error));

@@ -6,6 +6,7 @@
 #include "core/wall_clock.hpp"
 #include "hfdem/version.hpp"
 #include "io/checkpoint.hpp"
+#include "io/progress_line.hpp"
 #include "scenarios/specimen_setup.hpp"
 #include "simulation/numerical_guard.hpp"
 
@@ -221,7 +222,7 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
     const std::int64_t interval = config.output.interval_steps;
     std::int64_t burst = std::min(interval, first_burst_steps);
     int stop_signal = 0;
-    auto last_progress = session_start;
+    ProgressLine progress = ProgressLine::for_stderr(scenario_name(config.scenario), options.quiet);
     while (rec.stop_reason.empty()) {
         // Advance to the next sample in bursts; a burst only decides when the stop
         // request is looked at, never what is computed.
@@ -248,14 +249,27 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
             rec.peak_stress = s.axial_stress;
             rec.peak_index = rec.samples.size() - 1;
         }
-        const auto now = std::chrono::steady_clock::now();
-        if (!options.quiet && now - last_progress > std::chrono::seconds(5)) {
-            last_progress = now;
-            std::cerr << fmt::format("[{}] step {} strain {:.4f} % stress {:.2f} MPa (peak "
-                                     "{:.2f}) cracks {}+{}\n",
-                                     scenario_name(config.scenario), s.step, 100.0 * s.axial_strain,
-                                     s.axial_stress / mpa, rec.peak_stress / mpa, s.cracks_tensile,
-                                     s.cracks_shear);
+        if (const double wall = seconds_since(session_start); progress.due(wall)) {
+            ProgressStatus st;
+            st.phase = "loading";
+            st.step = s.step;
+            st.time = s.time;
+            st.cracks_tensile = s.cracks_tensile;
+            st.cracks_shear = s.cracks_shear;
+            st.detail =
+                fmt::format("strain {:.4f} % | stress {:.2f} MPa (peak {:.2f})",
+                            100.0 * s.axial_strain, s.axial_stress / mpa, rec.peak_stress / mpa);
+            // The platen moves at a constant speed, so the strain grows linearly with the
+            // steps: the steps left to loading.max_strain, a bound (the post-peak
+            // criterion may stop the test earlier).
+            const PlatenSample& first = rec.samples.front();
+            const double rate = (s.axial_strain - first.axial_strain) /
+                                static_cast<double>(std::max<std::int64_t>(1, s.step - first.step));
+            if (rate > 0.0) {
+                st.remaining_steps = (config.loading.max_strain - s.axial_strain) / rate;
+                st.eta_is_bound = true;
+            }
+            progress.update(st, wall);
         }
         // Post-peak: the stress is below the fraction of the peak AND the platen has gone
         // on past the peak strain, so a local break at a platen contact (a dip the
@@ -272,6 +286,7 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
         else if (checkpoint_due())
             write_checkpoint_now();
     }
+    progress.finish();
     if (stop_signal != 0)
         throw_if_unhealthy(sim, limits); // never checkpoint a state that went bad
     // At the end (the final state) or on a stop request (the state of this step).
