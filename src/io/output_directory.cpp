@@ -5,7 +5,10 @@
 #include "io/table_writers.hpp"
 #include "io/vtk_writer.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace hfdem {
 
@@ -43,20 +46,42 @@ void write_scenario_result(const std::filesystem::path& dir, const ScenarioResul
     write_file_atomically(dir / "cracks.csv", cracks_csv(result.cracks));
     write_file_atomically(dir / "particles.csv", particles_csv(result.particles));
     write_file_atomically(dir / "bonds.csv", bonds_csv(result.bonds, result.thickness));
+    for (const auto& m : result.stress_maps)
+        write_file_atomically(dir / m.file, stress_map_csv(m.map));
     if (result.snapshots.empty())
         return;
-    // Each snapshot is two datasets (parts 0 and 1) of one time step of the series.
+    // Each snapshot is up to four datasets of one time step of the series: part 0 the
+    // particles, 1 the domains, 2 the intact bonds, 3 the cracks. The series lists them in
+    // time order (a snapshot found later, like the breakdown, may come earlier); when two
+    // snapshots fall on the same time (a scheduled one at the breakdown step, say) both
+    // are written but the series lists the first only, so every (time, part) is listed once.
+    std::vector<const Snapshot*> order;
+    for (const Snapshot& s : result.snapshots)
+        order.push_back(&s);
+    std::stable_sort(order.begin(), order.end(),
+                     [](const Snapshot* a, const Snapshot* b) { return a->time < b->time; });
     std::filesystem::create_directories(dir / "snapshots");
     PvdSeries series(dir / "snapshots.pvd");
-    for (const Snapshot& s : result.snapshots) {
-        const std::string particles = "snapshots/" + s.label + "_particles.vtp";
-        write_vtp(dir / particles, s.particles);
-        series.add(s.time, particles, 0);
-        if (s.domains.points.empty())
-            continue;
-        const std::string domains = "snapshots/" + s.label + "_domains.vtp";
-        write_vtp(dir / domains, s.domains);
-        series.add(s.time, domains, 1);
+    const auto listed = [&](double time, int part) {
+        for (const auto& e : series.entries())
+            if (e.time == time && e.part == part)
+                return true;
+        return false;
+    };
+    for (const Snapshot* s : order) {
+        const std::pair<const char*, const VtkPolyData*> parts[] = {{"particles", &s->particles},
+                                                                    {"domains", &s->domains},
+                                                                    {"bonds", &s->bonds},
+                                                                    {"cracks", &s->cracks}};
+        for (int part = 0; part < 4; ++part) {
+            const auto& [name, data] = parts[part];
+            if (part > 0 && data->points.empty())
+                continue;
+            const std::string file = "snapshots/" + s->label + "_" + name + ".vtp";
+            write_vtp(dir / file, *data);
+            if (!listed(s->time, part))
+                series.add(s->time, file, part);
+        }
     }
     series.write();
 }

@@ -50,4 +50,20 @@ std::string cracks_csv(const CrackCatalogue& cracks) {
     return out;
 }
 
+std::string stress_map_csv(const StressMap& map) {
+    std::string out = "x_mm,y_mm,sigma_1_mpa,sigma_2_mpa,valid\n";
+    auto it = std::back_inserter(out);
+    for (std::int32_t iy = 0; iy < map.grid.ny; ++iy)
+        for (std::int32_t ix = 0; ix < map.grid.nx; ++ix) {
+            const Vec2 q = map.grid.point(ix, iy);
+            const StressMapPoint& p = map.at(ix, iy);
+            if (p.valid)
+                fmt::format_to(it, "{:.9g},{:.9g},{:.9g},{:.9g},1\n", q.x / mm, q.y / mm,
+                               p.principal.sigma_1 / mpa, p.principal.sigma_2 / mpa);
+            else
+                fmt::format_to(it, "{:.9g},{:.9g},,,0\n", q.x / mm, q.y / mm);
+        }
+    return out;
+}
+
 } // namespace hfdem

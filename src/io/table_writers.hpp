@@ -1,5 +1,6 @@
 #pragma once
 
+#include "analysis/stress_map.hpp"
 #include "fracture/crack.hpp"
 #include "model/bonds.hpp"
 #include "model/particles.hpp"
@@ -12,5 +13,9 @@ namespace hfdem {
 std::string particles_csv(const Particles& particles);
 std::string bonds_csv(const Bonds& bonds, double thickness);
 std::string cracks_csv(const CrackCatalogue& cracks);
+// A stress map (E22): header x_mm,y_mm,sigma_1_mpa,sigma_2_mpa,valid and one row per grid
+// point, row by row (x fastest), compression positive, sigma_1 >= sigma_2; a point that
+// is not valid has valid = 0 and empty stress fields.
+std::string stress_map_csv(const StressMap& map);
 
 } // namespace hfdem

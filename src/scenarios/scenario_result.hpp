@@ -1,5 +1,6 @@
 #pragma once
 
+#include "analysis/stress_map.hpp"
 #include "fracture/crack.hpp"
 #include "model/bonds.hpp"
 #include "model/particles.hpp"
@@ -22,9 +23,15 @@ struct ScenarioResult {
     Particles particles;
     Bonds bonds;
     double thickness = 1.0;
-    // ParaView snapshots, in time order: written as snapshots/LABEL_particles.vtp and
-    // LABEL_domains.vtp, listed in snapshots.pvd.
+    // ParaView snapshots, each written as snapshots/LABEL_{particles,bonds,cracks,
+    // domains}.vtp (empty parts left out) and listed in snapshots.pvd in time order.
     std::vector<Snapshot> snapshots;
+    // Stress maps (E22), each written as `file` (stress_map_csv) in the run directory.
+    struct NamedStressMap {
+        std::string file;
+        StressMap map;
+    };
+    std::vector<NamedStressMap> stress_maps;
     // The signal that stopped the run before its end (SIGINT, SIGTERM), 0 when it ran
     // to its end; the report is then partial and summary["interrupted"] is true.
     int stop_signal = 0;

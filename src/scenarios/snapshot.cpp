@@ -1,5 +1,8 @@
 #include "scenarios/snapshot.hpp"
 
+#include "analysis/particle_stress.hpp"
+
+#include <cmath>
 #include <vector>
 
 namespace hfdem {
@@ -42,17 +45,92 @@ VtkPolyData domain_polydata(const FluidCoupling& fluid, std::span<const Vec2> po
     return data;
 }
 
+// The intact bonds as lines between the particle centres, with their spring forces
+// (compression positive) and rest distance.
+VtkPolyData bond_polydata(const Simulation& simulation) {
+    const Particles& p = simulation.particles();
+    std::vector<Vec2> a, b;
+    std::vector<double> normal, shear, moment;
+    std::vector<std::int32_t> index;
+    for (std::size_t k = 0; k < simulation.bonds().size(); ++k) {
+        const Bond& bond = simulation.bonds()[k];
+        if (!bond.intact)
+            continue;
+        a.push_back(p.position[static_cast<std::size_t>(bond.i)]);
+        b.push_back(p.position[static_cast<std::size_t>(bond.j)]);
+        normal.push_back(bond.normal_force);
+        shear.push_back(bond.shear_force);
+        moment.push_back(bond.moment);
+        index.push_back(static_cast<std::int32_t>(k));
+    }
+    if (a.empty())
+        return {};
+    VtkPolyData data = segments_polydata(a, b);
+    data.cell_data.push_back(vtk_scalars("normal_force_n", normal));
+    data.cell_data.push_back(vtk_scalars("shear_force_n", shear));
+    data.cell_data.push_back(vtk_scalars("moment_n_m", moment));
+    data.cell_data.push_back(vtk_integers("bond", index));
+    return data;
+}
+
+// Each crack as a segment of length D through its position along its orientation (the
+// crack line, perpendicular to the broken bond), with mode 0 tensile / 1 shear.
+VtkPolyData crack_polydata(const CrackCatalogue& cracks) {
+    if (cracks.empty())
+        return {};
+    std::vector<Vec2> a, b;
+    std::vector<double> energy, time, pressure;
+    std::vector<std::int32_t> mode, criterion, step;
+    for (const Crack& c : cracks) {
+        const Vec2 half = 0.5 * c.length * Vec2{std::cos(c.orientation), std::sin(c.orientation)};
+        a.push_back(c.position - half);
+        b.push_back(c.position + half);
+        mode.push_back(c.mode == CrackMode::tensile ? 0 : 1);
+        criterion.push_back(c.criterion == FailureCriterion::tension ? 0 : 1);
+        energy.push_back(c.energy);
+        time.push_back(c.time);
+        pressure.push_back(c.borehole_pressure);
+        step.push_back(static_cast<std::int32_t>(c.step));
+    }
+    VtkPolyData data = segments_polydata(a, b);
+    data.cell_data.push_back(vtk_integers("mode", mode));
+    data.cell_data.push_back(vtk_integers("criterion", criterion));
+    data.cell_data.push_back(vtk_scalars("energy_j", energy));
+    data.cell_data.push_back(vtk_scalars("time_s", time));
+    data.cell_data.push_back(vtk_integers("step", step));
+    data.cell_data.push_back(vtk_scalars("borehole_pressure_pa", pressure));
+    return data;
+}
+
 } // namespace
 
 Snapshot take_snapshot(const Simulation& simulation, std::string label, double time) {
     Snapshot s;
     s.label = std::move(label);
     s.time = time;
+    s.step = simulation.step_count();
     const Particles& p = simulation.particles();
     s.particles = particles_polydata(p.position, p.radius);
     s.particles.point_data.push_back(vtk_vectors("velocity_m_s", p.velocity));
     s.particles.point_data.push_back(vtk_scalars("spin_rad_s", p.spin));
     s.particles.point_data.push_back(vtk_scalars("rotation_rad", p.rotation));
+    // E21, compression positive: the tensor (xx, yy, xy) and the principal stresses.
+    const std::vector<StressTensor> stress = particle_stresses(simulation);
+    std::vector<double> tensor, sigma_1, sigma_2, angle;
+    tensor.reserve(3 * stress.size());
+    for (const StressTensor& t : stress) {
+        tensor.insert(tensor.end(), {t.sxx, t.syy, t.sxy});
+        const Principal q = principal_stresses(t);
+        sigma_1.push_back(q.sigma_1);
+        sigma_2.push_back(q.sigma_2);
+        angle.push_back(q.angle_rad);
+    }
+    s.particles.point_data.push_back({"stress_xx_yy_xy_pa", std::move(tensor), 3, false});
+    s.particles.point_data.push_back(vtk_scalars("sigma_1_pa", sigma_1));
+    s.particles.point_data.push_back(vtk_scalars("sigma_2_pa", sigma_2));
+    s.particles.point_data.push_back(vtk_scalars("sigma_1_angle_rad", angle));
+    s.bonds = bond_polydata(simulation);
+    s.cracks = crack_polydata(simulation.cracks());
     if (simulation.fluid().enabled()) {
         s.particles.point_data.push_back(
             vtk_vectors("fluid_force_n", simulation.fluid().fluid_force()));

@@ -441,6 +441,8 @@ void Simulation::record_broken_bonds() {
             crack.particle_i = bond.i;
             crack.particle_j = bond.j;
             crack.bond = k;
+            // The fluid stage of this step has run: its borehole pressure is this step's.
+            crack.borehole_pressure = fluid_.enabled() ? fluid_.borehole_pressure() : 0.0;
             cracks_.push_back(crack);
             // From now on the record is a frictional contact with fresh history.
             bond.shear_force = 0.0;

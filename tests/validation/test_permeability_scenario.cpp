@@ -136,7 +136,8 @@ TEST(PermeabilityScenario, SmallPermeameterEndToEnd) {
     // snapshots.pvd and every file it lists.
     const auto entries = hfdem::test::read_pvd(out / "snapshots.pvd");
     const auto datasets = hfdem::test::read_pvd_datasets(out / "snapshots.pvd");
-    ASSERT_EQ(entries.size(), 4u); // initial and steady, particles (part 0), domains (1)
+    // initial and steady: particles (part 0), domains (1), intact bonds (2); no cracks (3).
+    ASSERT_EQ(entries.size(), 6u);
     ASSERT_EQ(datasets.size(), entries.size());
     const auto particles = s["particles"].get<std::size_t>();
     const auto domains = s["domains"].get<std::size_t>();
@@ -148,6 +149,13 @@ TEST(PermeabilityScenario, SmallPermeameterEndToEnd) {
             EXPECT_EQ(entries[e].part, 0);
             EXPECT_EQ(d.number_of_points, particles) << entries[e].file;
             EXPECT_EQ(d.point_array("fluid_force_n").tuples(), particles) << entries[e].file;
+            continue;
+        }
+        if (entries[e].file.find("_bonds.vtp") != std::string::npos) {
+            EXPECT_EQ(entries[e].part, 2);
+            EXPECT_GT(d.number_of_lines, 0u) << entries[e].file; // the intact ones
+            EXPECT_LE(d.number_of_lines, s["bonds"].get<std::size_t>()) << entries[e].file;
+            EXPECT_EQ(d.cell_array("normal_force_n").tuples(), d.number_of_lines);
             continue;
         }
         ASSERT_NE(entries[e].file.find("_domains.vtp"), std::string::npos) << entries[e].file;
