@@ -40,6 +40,11 @@ struct TimeConfig {
 
 struct OutputConfig {
     std::int64_t interval_steps = 1000; // timeseries row every N steps
+    // Hydrofrac: a ParaView snapshot every N steps of the injection; 0: none (only the
+    // key moments, docs/hydrofrac.md).
+    std::int64_t snapshot_interval_steps = 0;
+    // Hydrofrac: spacing of the stress-map grids (stress_map_*.csv), m.
+    double stress_map_spacing = 1e-3;
 };
 
 // Periodic checkpoints (docs/long-runs.md). They never change the results and are left

@@ -719,6 +719,16 @@ CaseSchema make_schema() {
         "output.interval_steps", units::steps, {ge(1.0), {}}, optional_key(),
         "A time-series row is written every this many steps.",
         [](auto& c) -> auto& { return c.output.interval_steps; }));
+    k.push_back(integer(
+        "output.snapshot_interval_steps", units::steps, {ge(0.0), {}}, optional_key(),
+        "Hydrofrac: a ParaView snapshot every this many steps of the injection, besides "
+        "the key moments (docs/hydrofrac.md); 0: none.",
+        [](auto& c) -> auto& { return c.output.snapshot_interval_steps; }));
+    k.push_back(real(
+        "output.stress_map_spacing_mm", units::mm, {gt(0.0), {}}, optional_key(),
+        "Hydrofrac: grid spacing of the stress maps stress_map_before_injection.csv and "
+        "stress_map_before_initiation.csv (E22), over the specimen's outline.",
+        [](auto& c) -> auto& { return c.output.stress_map_spacing; }));
 
     // [numerics]
     k.push_back(real(

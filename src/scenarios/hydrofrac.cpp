@@ -1,12 +1,18 @@
 #include "scenarios/hydrofrac.hpp"
 
+#include "analysis/fluid_front.hpp"
+#include "analysis/kirsch_comparison.hpp"
+#include "analysis/particle_stress.hpp"
+#include "analysis/stress_map.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/stop_signal.hpp"
 #include "core/wall_clock.hpp"
 #include "hfdem/version.hpp"
 #include "io/checkpoint.hpp"
+#include "io/progress_line.hpp"
 #include "scenarios/confinement.hpp"
+#include "scenarios/scenario_progress.hpp"
 #include "scenarios/specimen_setup.hpp"
 #include "simulation/numerical_guard.hpp"
 
@@ -16,6 +22,7 @@
 #include <fmt/format.h>
 #include <iostream>
 #include <iterator>
+#include <memory>
 #include <numbers>
 #include <omp.h>
 #include <optional>
@@ -62,6 +69,37 @@ std::optional<double> fracture_azimuth(const CrackCatalogue& cracks) {
     return angle;
 }
 
+// The stress map (E22 of the E21 particle stresses) over the specimen's outline: grid
+// points at multiples of `spacing` from (0, 0) to (width, height).
+StressMap specimen_stress_map(const Simulation& sim, const SpecimenShape& shape, double spacing) {
+    const auto stress = particle_stresses(sim);
+    const Particles& p = sim.particles();
+    MapGrid grid;
+    grid.origin = {0.0, 0.0};
+    grid.spacing = spacing;
+    // The tolerance keeps a point on the far side when the outline is a multiple.
+    grid.nx = static_cast<std::int32_t>(std::floor(shape.width / spacing + 1e-9)) + 1;
+    grid.ny = static_cast<std::int32_t>(std::floor(shape.height / spacing + 1e-9)) + 1;
+    return stress_map(p.position, p.radius, stress, grid);
+}
+
+// The engine as it was at `step`, replayed from a state saved at an earlier step (a
+// seeded DEM is deterministic, for any thread count: the replay is bit-identical to the
+// run). Used for the snapshots of moments that are known only after they have passed.
+std::unique_ptr<Simulation> replay_to(const CaseConfig& config, const SimulationState& from,
+                                      std::int64_t step) {
+    auto sim = std::make_unique<Simulation>(Particles{}, Walls{}, mechanics_parameters(config));
+    const FluidParameters fluid = fluid_parameters(config);
+    sim->restore(from, &fluid);
+    if (sim->step_count() > step)
+        throw SimulationError(fmt::format("hydrofrac: cannot replay to step {} from a state "
+                                          "at step {}",
+                                          step, sim->step_count()));
+    while (sim->step_count() < step)
+        sim->step();
+    return sim;
+}
+
 } // namespace
 
 ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options) {
@@ -70,22 +108,21 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
                               "again with --overwrite");
     const auto start = std::chrono::steady_clock::now();
     omp_set_num_threads(options.threads);
+    ProgressLine progress = ProgressLine::for_stderr("hydrofrac", options.quiet);
     Specimen specimen = build_specimen(config, confinement_walls(config));
     Simulation& sim = *specimen.simulation;
-    const auto say = [&](const std::string& line) {
-        if (!options.quiet)
-            std::cerr << "[hydrofrac] " << line << "\n";
-    };
-    say(fmt::format("{} particles, {} bonds, dt = {:.3g} s", sim.particles().size(),
-                    sim.bonds().size(), sim.time_step()));
+    progress.message(fmt::format("{} particles, {} bonds, dt = {:.3g} s", sim.particles().size(),
+                                 sim.bonds().size(), sim.time_step()));
 
     ScenarioResult r;
     const ConfinementOutcome confinement =
-        confine_specimen(sim, config.confinement, options.stop_signal);
+        confine_specimen(sim, config.confinement,
+                         confinement_progress_hook(progress, sim, start, options.stop_signal));
     int stop_signal = confinement.stop_signal;
     if (confinement.steps > 0)
-        say(fmt::format("confined in {} steps (walls within {:.2g} % of their targets)",
-                        confinement.steps, 100.0 * confinement.worst_relative_error));
+        progress.message(fmt::format("confined in {} steps (walls within {:.2g} % of their "
+                                     "targets)",
+                                     confinement.steps, 100.0 * confinement.worst_relative_error));
     const bool walls = confinement_walls(config)[0];
 
     // The fluid comes on after the confinement (spec section 6).
@@ -102,16 +139,26 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     const double rate = config.injection.pressurizing_rate;
     const double q_in = rate * borehole_volume / config.fluid.fluid.bulk_modulus;
     fluid.set_injection_rate(q_in);
-    say(fmt::format("fluid on: {} domains, {} channels, scheme {}; V_b = {:.4g} m^3, R = {:.4g} "
-                    "MPa/s, Q_in = {:.4g} m^3/s",
-                    fluid.network().domain_count(), fluid.network().channels().size(),
-                    fluid_scheme_name(fluid.parameters().solver.scheme), borehole_volume,
-                    rate / mpa, q_in));
+    progress.message(fmt::format("fluid on: {} domains, {} channels, scheme {}; V_b = {:.4g} "
+                                 "m^3, R = {:.4g} MPa/s, Q_in = {:.4g} m^3/s",
+                                 fluid.network().domain_count(), fluid.network().channels().size(),
+                                 fluid_scheme_name(fluid.parameters().solver.scheme),
+                                 borehole_volume, rate / mpa, q_in));
 
     const std::int64_t injection_step = sim.step_count();
     const double injection_time = sim.time();
     const std::size_t cracks_before = sim.cracks().size();
+    const double thickness = config.rock.thickness;
+    const double map_spacing = config.output.stress_map_spacing;
     r.snapshots.push_back(take_snapshot(sim, "before_injection", sim.time()));
+    r.stress_maps.push_back(
+        {"stress_map_before_injection.csv", specimen_stress_map(sim, shape, map_spacing)});
+    // Kirsch's hole under the confining stresses, compared at 2, 3 and 4 hole radii
+    // (analysis/kirsch_comparison.hpp, docs/stress-maps.md).
+    const KirschProblem kirsch{shape.centre(), 0.5 * shape.borehole_diameter,
+                               config.confinement.stress_x, config.confinement.stress_y};
+    const KirschComparison kirsch_before = compare_with_kirsch(r.stress_maps.back().map, kirsch);
+    const double saturated_area_before = saturated_area(fluid.inventory(), thickness, borehole);
 
     const HealthLimits limits = platen_health_limits(sim);
     std::string csv = "time_s,step,borehole_pressure_mpa,injected_volume_m3,"
@@ -119,11 +166,11 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
                       "wall_top_stress_mpa,cracks_tensile,cracks_shear,kinetic_energy_j,"
                       "fluid_stored_m3,fluid_outflow_m3,fluid_balance_relative_error\n";
     auto it = std::back_inserter(csv);
+    std::int64_t count_tensile = 0, count_shear = 0;
+    for (const auto& c : sim.cracks())
+        (c.mode == CrackMode::tensile ? count_tensile : count_shear)++;
     const auto write_row = [&]() {
         const FluidBalanceReport b = fluid.balance_report();
-        std::int64_t tensile = 0, shear = 0;
-        for (const auto& c : sim.cracks())
-            (c.mode == CrackMode::tensile ? tensile : shear)++;
         const auto stress = [&](WallSide side) {
             return walls ? sim.wall_stress(side) / mpa : 0.0;
         };
@@ -132,22 +179,51 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
                        "{:.9g},{:.3g}\n",
                        sim.time(), sim.step_count(), fluid.borehole_pressure() / mpa, b.injected,
                        stress(WallSide::left), stress(WallSide::right), stress(WallSide::bottom),
-                       stress(WallSide::top), tensile, shear, sim.kinetic_energy(), b.stored,
-                       b.total_outflow, b.relative_error);
+                       stress(WallSide::top), count_tensile, count_shear, sim.kinetic_energy(),
+                       b.stored, b.total_outflow, b.relative_error);
     };
     write_row();
 
-    // The borehole pressure at the step each crack formed (the catalogue's cracks from
-    // the confinement keep 0: the fluid was off).
-    std::vector<double> crack_pressure(cracks_before, 0.0);
+    // The moments of the report. The state at the start of each output interval is kept
+    // (one copy per interval), so that a moment found during the interval (the first
+    // crack) or only afterwards (the peak) can be replayed exactly to its step.
+    SimulationState interval_state = sim.state();
+    SimulationState peak_state = interval_state;
     double peak_pressure = fluid.borehole_pressure();
     double peak_time = sim.time();
-    std::optional<double> initiation_pressure;
-    std::optional<double> initiation_time;
+    std::int64_t peak_step = sim.step_count();
+    bool peak_in_interval = false;
+    std::optional<double> initiation_pressure, initiation_time, initiation_saturated_area;
+    std::optional<std::int64_t> initiation_step;
+    // The fluid front (docs/hydrofrac.md): the first step at which the borehole's
+    // saturated cluster contains a domain with a channel to a specimen side.
+    SaturatedCluster cluster;
+    std::optional<std::int64_t> boundary_step;
+    double boundary_time = 0.0, boundary_pressure = 0.0;
+    CrackOpening boundary_opening;
     std::string stop_reason;
     const double edge_distance = config.packing.radius_max;
     const std::int64_t interval = config.output.interval_steps;
-    auto last_progress = start;
+    const std::int64_t snapshot_interval = config.output.snapshot_interval_steps;
+    const auto report_progress = [&]() {
+        const double wall = seconds_since(start);
+        if (!progress.due(wall))
+            return;
+        ProgressStatus st;
+        st.phase = "injection";
+        st.step = sim.step_count();
+        st.time = sim.time() - injection_time;
+        st.borehole_pressure = fluid.borehole_pressure();
+        st.peak_pressure = peak_pressure;
+        st.cracks_tensile = count_tensile;
+        st.cracks_shear = count_shear;
+        if (config.injection.max_time > 0.0) {
+            // The other criteria may stop the run earlier: a bound.
+            st.remaining_steps = (config.injection.max_time - st.time) / sim.time_step();
+            st.eta_is_bound = true;
+        }
+        progress.update(st, wall);
+    };
     while (stop_reason.empty() && stop_signal == 0) {
         const std::int64_t next_sample = sim.step_count() + interval;
         while (sim.step_count() < next_sample) {
@@ -156,23 +232,49 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
             if (p > peak_pressure) {
                 peak_pressure = p;
                 peak_time = sim.time();
+                peak_step = sim.step_count();
+                peak_in_interval = true;
             }
             const auto& cracks = sim.cracks();
-            for (std::size_t k = crack_pressure.size(); k < cracks.size(); ++k) {
-                crack_pressure.push_back(p);
-                if (!initiation_pressure) {
-                    initiation_pressure = p;
-                    initiation_time = sim.time();
-                }
+            const std::size_t new_from = static_cast<std::size_t>(count_tensile + count_shear);
+            for (std::size_t k = new_from; k < cracks.size(); ++k) {
+                (cracks[k].mode == CrackMode::tensile ? count_tensile : count_shear)++;
                 if (config.injection.stop_at_edge && stop_reason.empty() &&
                     near_edge(cracks[k].position, shape.width, shape.height, edge_distance))
                     stop_reason = fmt::format("a crack reached within r_max of the specimen "
                                               "edge at step {}",
                                               sim.step_count());
             }
-            if (options.stop_signal && sim.step_count() % signal_poll_steps == 0 &&
-                (stop_signal = options.stop_signal()) != 0)
-                break;
+            if (!initiation_step && cracks.size() > cracks_before) {
+                // The catalogue's step and time: those at the start of the step in which
+                // the bond broke (the pressure is the one of that step's fluid stage).
+                initiation_step = cracks[cracks_before].step;
+                initiation_pressure = cracks[cracks_before].borehole_pressure;
+                initiation_time = cracks[cracks_before].time;
+                initiation_saturated_area = saturated_area(fluid.inventory(), thickness, borehole);
+                // The state of the step before, replayed from the interval's start.
+                const auto before = replay_to(config, interval_state, *initiation_step);
+                r.snapshots.push_back(take_snapshot(*before, "before_initiation", before->time()));
+                r.stress_maps.push_back({"stress_map_before_initiation.csv",
+                                         specimen_stress_map(*before, shape, map_spacing)});
+            }
+            if (!boundary_step &&
+                cluster.reaches_boundary(fluid.network(), fluid.inventory(), borehole)) {
+                boundary_step = sim.step_count();
+                boundary_time = sim.time();
+                boundary_pressure = p;
+                boundary_opening = crack_opening(sim.particles(), sim.bonds(), &fluid);
+            }
+            if (snapshot_interval > 0 &&
+                (sim.step_count() - injection_step) % snapshot_interval == 0)
+                r.snapshots.push_back(take_snapshot(
+                    sim, fmt::format("injection_step_{:010}", sim.step_count() - injection_step),
+                    sim.time()));
+            if (sim.step_count() % signal_poll_steps == 0) {
+                report_progress();
+                if (options.stop_signal && (stop_signal = options.stop_signal()) != 0)
+                    break;
+            }
         }
         if (const auto diagnosis = check_numerical_health(sim, limits))
             throw SimulationError(diagnosis->message());
@@ -185,18 +287,25 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
         if (stop_reason.empty() && config.injection.max_time > 0.0 &&
             sim.time() - injection_time >= config.injection.max_time)
             stop_reason = "injection.max_time_s reached";
-        const auto now = std::chrono::steady_clock::now();
-        if (!options.quiet && now - last_progress > std::chrono::seconds(5)) {
-            last_progress = now;
-            say(fmt::format("step {} t {:.4g} ms P {:.3f} MPa (peak {:.3f}) cracks {}",
-                            sim.step_count(), 1e3 * (sim.time() - injection_time), p / mpa,
-                            peak_pressure / mpa, sim.cracks().size()));
-        }
+        // The next interval starts here.
+        if (peak_in_interval)
+            std::swap(peak_state, interval_state);
+        peak_in_interval = false;
+        interval_state = sim.state();
     }
     if (stop_signal != 0)
         stop_reason = fmt::format("interrupted by {} at step {}", stop_signal_name(stop_signal),
                                   sim.step_count());
-    say(fmt::format("stopped: {}", stop_reason));
+    progress.message(fmt::format("stopped: {}", stop_reason));
+    // The breakdown: the state at the peak, replayed (the peak is known only now).
+    if (peak_step == sim.step_count()) {
+        r.snapshots.push_back(take_snapshot(sim, "breakdown", sim.time()));
+    } else {
+        // Every interval has ended (also an interrupted one): peak_state is the start of
+        // the interval of the peak.
+        const auto at_peak = replay_to(config, peak_state, peak_step);
+        r.snapshots.push_back(take_snapshot(*at_peak, "breakdown", at_peak->time()));
+    }
     r.snapshots.push_back(take_snapshot(sim, "final", sim.time()));
 
     const FluidBalanceReport balance = fluid.balance_report();
@@ -245,7 +354,10 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
         initiation_time ? nlohmann::ordered_json(*initiation_time - injection_time) : nullptr;
     s["first_crack_distance_from_centre_mm"] =
         initiation_pressure ? nlohmann::ordered_json(1e3 * first_crack_distance) : nullptr;
+    s["crack_initiation_step"] =
+        initiation_step ? nlohmann::ordered_json(*initiation_step) : nullptr;
     s["breakdown_pressure_mpa"] = peak_pressure / mpa;
+    s["breakdown_step"] = peak_step;
     s["breakdown_time_s"] = peak_time - injection_time;
     s["final_borehole_pressure_mpa"] = fluid.borehole_pressure() / mpa;
     s["cracks_before_injection"] = cracks_before;
@@ -257,6 +369,34 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     s["crack_energy_shear_j"] = energy_shear;
     s["total_crack_length_mm"] = 1e3 * length;
     s["fracture_azimuth_deg"] = azimuth ? nlohmann::ordered_json(*azimuth) : nullptr;
+    // Spec section 10: the fluid front and the crack aperture when it reaches the outline.
+    s["fluid_at_boundary_step"] = boundary_step ? nlohmann::ordered_json(*boundary_step) : nullptr;
+    s["fluid_at_boundary_time_s"] =
+        boundary_step ? nlohmann::ordered_json(boundary_time - injection_time) : nullptr;
+    s["fluid_at_boundary_borehole_pressure_mpa"] =
+        boundary_step ? nlohmann::ordered_json(boundary_pressure / mpa) : nullptr;
+    s["broken_pairs_at_boundary"] =
+        boundary_step ? nlohmann::ordered_json(boundary_opening.broken_pairs) : nullptr;
+    s["mean_crack_aperture_at_boundary_mm"] =
+        boundary_step && boundary_opening.broken_pairs > 0
+            ? nlohmann::ordered_json(boundary_opening.mean_opening / mm)
+            : nullptr;
+    s["mean_crack_channel_aperture_at_boundary_mm"] =
+        boundary_step && boundary_opening.channels > 0
+            ? nlohmann::ordered_json(boundary_opening.mean_channel_aperture / mm)
+            : nullptr;
+    s["saturated_area_before_injection_mm2"] = saturated_area_before / (mm * mm);
+    s["saturated_area_at_initiation_mm2"] =
+        initiation_saturated_area ? nlohmann::ordered_json(*initiation_saturated_area / (mm * mm))
+                                  : nullptr;
+    s["kirsch_rms_error_mpa"] = std::isfinite(kirsch_before.rms_error)
+                                    ? nlohmann::ordered_json(kirsch_before.rms_error / mpa)
+                                    : nullptr;
+    s["kirsch_values"] = kirsch_before.values;
+    s["stress_map_spacing_mm"] = map_spacing / mm;
+    auto& snapshots = s["snapshots"] = nlohmann::ordered_json::array();
+    for (const Snapshot& snap : r.snapshots)
+        snapshots.push_back({{"label", snap.label}, {"step", snap.step}, {"time_s", snap.time}});
     s["injected_volume_m3"] = balance.injected;
     s["fluid_stored_change_m3"] = balance.stored_change;
     s["fluid_outflow_m3"] = balance.total_outflow;
@@ -274,8 +414,6 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     s["stop_reason"] = stop_reason;
     r.timeseries_csv = std::move(csv);
     r.cracks = sim.cracks();
-    for (std::size_t k = 0; k < r.cracks.size() && k < crack_pressure.size(); ++k)
-        r.cracks[k].borehole_pressure = crack_pressure[k];
     r.particles = sim.particles();
     r.bonds = sim.bonds();
     r.thickness = config.rock.thickness;

@@ -14,8 +14,13 @@ namespace hfdem {
 // crack lies within r_max of the outline, or injection.max_time_s has passed.
 // The timeseries has a row per output interval; summary.json gives the crack
 // initiation pressure (the borehole pressure at the step of the first crack after
-// injection starts), the breakdown pressure (the peak), the crack statistics and the
-// fluid balance. Checkpoints are not kept yet: --resume is refused.
+// injection starts), the breakdown pressure (the peak), the crack statistics, the
+// saturated area at initiation, the crack aperture when the fluid first reaches the
+// outline, the Kirsch comparison before injection and the fluid balance. Snapshots at
+// before_injection, before_initiation, breakdown and final (the middle two replayed
+// exactly from the state kept at the start of each output interval) and every
+// output.snapshot_interval_steps; stress maps at before_injection and before_initiation;
+// progress on stderr. Checkpoints are not kept yet: --resume is refused.
 ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options);
 
 } // namespace hfdem
