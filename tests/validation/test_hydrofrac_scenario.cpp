@@ -298,6 +298,17 @@ TEST(HydrofracScenario, TinySpecimenFracturesFromTheBoreholeAndReportsConsistent
     for (std::size_t k = 0; k < cracks.rows.size(); ++k)
         before_peak += cracks.number(k, "step") < s["breakdown_step"].get<double>() ? 1 : 0;
     EXPECT_EQ(breakdown_cracks.number_of_lines, before_peak);
+    // The breakdown snapshot is the state of the peak (replayed from the state kept at the
+    // start of its output interval): its borehole domain holds the breakdown pressure,
+    // bit for bit (the .vtp numbers round-trip, summary.json prints 17 digits).
+    const auto breakdown_domains = hfdem::test::read_vtp(out / "snapshots/breakdown_domains.vtp");
+    const auto& cavity = breakdown_domains.cell_array("cavity").values;
+    const auto& pressure = breakdown_domains.cell_array("pressure_pa").values;
+    double cavity_pressure = -1.0;
+    for (std::size_t c = 0; c < cavity.size(); ++c)
+        if (cavity[c] == 1.0)
+            cavity_pressure = std::max(cavity_pressure, pressure[c]);
+    EXPECT_NEAR(cavity_pressure, 1e6 * breakdown, 1e-9 * 1e6 * breakdown);
     // No crack before the initiation: before_initiation has no crack dataset.
     EXPECT_FALSE(fs::exists(out / "snapshots/before_initiation_cracks.vtp"));
 
@@ -345,6 +356,10 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
     const std::string from = "max_time_s = 0.02\n";
     text.replace(text.find(from), from.size(),
                  "max_time_s = 0.004\nstop_at_edge = false\nstop_pressure_fraction = 0.01\n");
+    // And a snapshot every 20000 injection steps.
+    const std::string output = "interval_steps = 200\n";
+    text.replace(text.find(output), output.size(),
+                 "interval_steps = 200\nsnapshot_interval_steps = 20000\n");
     const Outcome o = run_case(dir, text, "--quiet");
     ASSERT_EQ(o.exit_code, 0) << o.output;
     EXPECT_EQ(o.output.find("[hydrofrac]"), std::string::npos) << "--quiet printed progress";
@@ -365,4 +380,25 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
     EXPECT_LT(s["fluid_balance_relative_error"].get<double>(), 1e-9);
     // The drained sides take fluid once it is there.
     EXPECT_GT(s["fluid_outflow_m3"].get<double>(), 0.0);
+    // The scheduled snapshots: at every multiple of 20000 injection steps, listed in time
+    // order among the key moments.
+    const std::int64_t injection_step = s["injection_start_step"];
+    const std::int64_t steps = s["steps"];
+    std::int64_t scheduled = 0;
+    for (const auto& snap : s["snapshots"]) {
+        const std::string label = snap["label"];
+        if (label.starts_with("injection_step_")) {
+            ++scheduled;
+            const std::int64_t step = snap["step"];
+            EXPECT_EQ((step - injection_step) % 20000, 0) << label;
+            EXPECT_EQ(std::stoll(label.substr(15)), step - injection_step) << label;
+        }
+    }
+    EXPECT_EQ(scheduled, (steps - injection_step) / 20000);
+    EXPECT_GT(scheduled, 0);
+    const auto entries = hfdem::test::read_pvd(dir / "out" / "snapshots.pvd");
+    for (std::size_t k = 1; k < entries.size(); ++k)
+        EXPECT_GE(entries[k].timestep, entries[k - 1].timestep) << entries[k].file;
+    for (const auto& e : entries)
+        EXPECT_NO_THROW(hfdem::test::read_vtp(dir / "out" / e.file)) << e.file;
 }
