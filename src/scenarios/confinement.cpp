@@ -56,8 +56,13 @@ ConfinementOutcome confine_specimen(Simulation& simulation, const ConfinementCon
             simulation.walls()[side].target_stress = ramp * target(side);
         simulation.run(burst);
         outcome.steps += burst;
-        if (ramp < 1.0)
+        if (ramp < 1.0) {
+            // The stop request (and the caller's progress report, which rides on it) is
+            // looked at during the ramp too.
+            if (stop_signal && (outcome.stop_signal = stop_signal()) != 0)
+                return outcome;
             continue;
+        }
         // Equilibrium: every wall at its target and the specimen no longer ringing (its
         // kinetic energy a small fraction of the elastic work the walls put in).
         double worst = 0.0, work = 0.0;

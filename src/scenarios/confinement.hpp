@@ -24,7 +24,8 @@ struct ConfinementOutcome {
 // below kinetic_fraction x the walls' work, at `checks_in_a_row` checks `check_steps`
 // apart. Throws SimulationError when that
 // takes more than max_steps. Does nothing (0 steps) for an unconfined case.
-// `stop_signal` is asked at every check (see RunOptions::stop_signal).
+// `stop_signal` is asked at every check and every 100 steps of the ramp (see
+// RunOptions::stop_signal).
 ConfinementOutcome confine_specimen(Simulation& simulation, const ConfinementConfig& config,
                                     const std::function<int()>& stop_signal = {});
 
