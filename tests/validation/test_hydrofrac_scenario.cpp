@@ -355,7 +355,7 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
     std::string text = tiny_case;
     const std::string from = "max_time_s = 0.02\n";
     text.replace(text.find(from), from.size(),
-                 "max_time_s = 0.004\nstop_at_edge = false\nstop_pressure_fraction = 0.01\n");
+                 "max_time_s = 0.003\nstop_at_edge = false\nstop_pressure_fraction = 0.01\n");
     // And a snapshot every 20000 injection steps.
     const std::string output = "interval_steps = 200\n";
     text.replace(text.find(output), output.size(),
