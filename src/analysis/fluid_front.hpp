@@ -42,7 +42,8 @@ struct CrackOpening {
     // distance and d0 = r_i + r_j (a broken bond is a contact); 0 with none. m.
     double mean_opening = 0.0;
     // The channels of the flow network that are broken bonds, and the mean of their
-    // E15/E16 aperture w (w0 included: what the cubic law sees); 0 with none. m.
+    // E15/E16 aperture w (w0 included: what the cubic law sees); 0 with none. m. The
+    // caller makes the apertures current (FluidCoupling::evaluate_all_apertures).
     std::size_t channels = 0;
     double mean_channel_aperture = 0.0;
 };

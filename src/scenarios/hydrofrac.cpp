@@ -263,6 +263,8 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
                 boundary_step = sim.step_count();
                 boundary_time = sim.time();
                 boundary_pressure = p;
+                // The wet-region step keeps only its channels' apertures current.
+                fluid.evaluate_all_apertures(sim.particles(), sim.bonds(), sim.contacts());
                 boundary_opening = crack_opening(sim.particles(), sim.bonds(), &fluid);
             }
             if (snapshot_interval > 0 &&
