@@ -9,6 +9,8 @@ jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs" -L 'unit|validation'
+# The benchmarks for a few steps each: a smoke test (no timing is checked).
+bench/run --smoke
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHFDEM_SANITIZE=ON -DHFDEM_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j "$jobs" --target hfdem_unit_tests hfdem
 ctest --test-dir build-asan --output-on-failure -j "$jobs" -L unit

@@ -75,7 +75,7 @@ void write(const fs::path& path, const std::string& text) {
 }
 
 std::string run_args(const fs::path& case_file, const fs::path& out) {
-    return "run " + case_file.string() + " --quiet --out " + out.string();
+    return "run " + case_file.string() + " --quiet --no-plots --out " + out.string();
 }
 
 // summary.json without the keys that time the run (and `threads` when asked).
@@ -162,8 +162,9 @@ TEST(CheckpointResume, RunKilledBySigtermResumesToTheUninterruptedResult) {
 
     // Kill it once its first periodic checkpoint (step 2000 of ~46000) is on disk.
     const fs::path out = c.dir / "killed";
-    const pid_t child = spawn_hfdem({"run", c.case_file.string(), "--quiet", "--out", out.string()},
-                                    c.dir / "killed.log");
+    const pid_t child =
+        spawn_hfdem({"run", c.case_file.string(), "--quiet", "--no-plots", "--out", out.string()},
+                    c.dir / "killed.log");
     ASSERT_TRUE(wait_for_file(out / checkpoint_file_name, child)) << read(c.dir / "killed.log");
     ::kill(child, SIGTERM);
     ASSERT_EQ(wait_exit_code(child), 128 + SIGTERM) << read(c.dir / "killed.log");
@@ -227,7 +228,8 @@ TEST(CheckpointResume, SecondSignalExitsAtOnce) {
     TinyCase c("second-signal");
     const fs::path out = c.dir / "out";
     const pid_t child =
-        spawn_hfdem({"run", c.case_file.string(), "--quiet", "--out", out.string()}, c.dir / "log");
+        spawn_hfdem({"run", c.case_file.string(), "--quiet", "--no-plots", "--out", out.string()},
+                    c.dir / "log");
     ASSERT_TRUE(wait_for_file(out / checkpoint_file_name, child)) << read(c.dir / "log");
     // Two different signals (two of one kind merge while pending), both pending while
     // the child is stopped, so that it cannot finish its graceful stop in between.
