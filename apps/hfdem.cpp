@@ -60,10 +60,16 @@ int command_run(const std::string& case_file, const std::string& out_dir, int th
     result.summary["case_file"] = case_file;
     hfdem::write_scenario_result(out_dir, result);
     if (result.stop_signal != 0) {
-        std::cerr << fmt::format("hfdem: {}: wrote the checkpoint {} and a partial report to "
-                                 "{}; continue with: hfdem run {} --out {} --resume\n",
-                                 result.summary["stop_reason"].get<std::string>(),
-                                 options.checkpoint_file.string(), out_dir, case_file, out_dir);
+        const std::string reason = result.summary["stop_reason"].get<std::string>();
+        if (std::filesystem::exists(options.checkpoint_file))
+            std::cerr << fmt::format("hfdem: {}: wrote the checkpoint {} and a partial report to "
+                                     "{}; continue with: hfdem run {} --out {} --resume\n",
+                                     reason, options.checkpoint_file.string(), out_dir, case_file,
+                                     out_dir);
+        else // a scenario that keeps no checkpoint (hydrofrac, permeability)
+            std::cerr << fmt::format("hfdem: {}: wrote a partial report to {}; this scenario "
+                                     "keeps no checkpoint: rerun with --overwrite\n",
+                                     reason, out_dir);
         return 128 + result.stop_signal;
     }
     if (!quiet)
