@@ -48,6 +48,7 @@ void FluidCoupling::start(const FluidParameters& parameters, const Particles& pa
         b.adjoining = false;
     for (Contact& c : contacts)
         c.adjoining = false;
+    list_broken_bonds(bonds);
     collect_adjoining(particles, bonds, contacts);
     rebuild_network(particles.position, particles.radius);
 
@@ -74,6 +75,17 @@ void FluidCoupling::start(const FluidParameters& parameters, const Particles& pa
     enabled_ = true;
 }
 
+void FluidCoupling::list_broken_bonds(const Bonds& bonds) {
+    broken_bonds_.clear();
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+        if (!bonds[k].intact)
+            broken_bonds_.push_back(static_cast<std::int32_t>(k));
+}
+
+void FluidCoupling::note_broken_bonds(std::span<const std::int32_t> bonds) {
+    broken_bonds_.insert(broken_bonds_.end(), bonds.begin(), bonds.end());
+}
+
 void FluidCoupling::saturate_all() {
     for (std::size_t d = 0; d < inventory_.size(); ++d)
         inventory_.fill_to_pressure(static_cast<int>(d), 0.0);
@@ -92,11 +104,17 @@ bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds, 
     };
     const std::int64_t threshold = parameters_.parallel_min_items;
     std::int64_t flips = 0;
-#pragma omp parallel if (bond_count + contact_count >= threshold) reduction(+ : flips)
+    // With the same contact list, only broken bonds can change: an intact bond adjoins
+    // (its flag has been true since start()) and bonds never heal.
+    const auto broken_count = static_cast<std::int64_t>(broken_bonds_.size());
+    const std::int64_t bonds_to_visit = unchanged_list ? broken_count : bond_count;
+#pragma omp parallel if (bonds_to_visit + contact_count >= threshold) reduction(+ : flips)
     {
 #pragma omp for schedule(static) nowait
-        for (std::int64_t k = 0; k < bond_count; ++k) {
-            Bond& b = bonds[static_cast<std::size_t>(k)];
+        for (std::int64_t q = 0; q < bonds_to_visit; ++q) {
+            const std::size_t k = unchanged_list ? at(broken_bonds_[static_cast<std::size_t>(q)])
+                                                 : static_cast<std::size_t>(q);
+            Bond& b = bonds[k];
             const bool now =
                 b.intact || adjoins(false, b.adjoining, distance_squared(b.i, b.j),
                                     particles.radius[at(b.i)] + particles.radius[at(b.j)], limit);
@@ -504,10 +522,11 @@ FluidState FluidCoupling::state() const {
 }
 
 void FluidCoupling::restore(const FluidParameters& parameters, const FluidState& state,
-                            const Particles& particles, double thickness) {
+                            const Particles& particles, const Bonds& bonds, double thickness) {
     enabled_ = state.enabled;
     if (!enabled_)
         return;
+    list_broken_bonds(bonds);
     parameters_ = parameters;
     solver_ = PressureSolver(parameters.solver);
     width_ = state.width;

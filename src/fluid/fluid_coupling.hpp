@@ -147,13 +147,17 @@ class FluidCoupling {
     FluidState state() const;
     // Continues from a state() taken with the same records (bonds, contacts) in place.
     void restore(const FluidParameters& parameters, const FluidState& state,
-                 const Particles& particles, double thickness);
+                 const Particles& particles, const Bonds& bonds, double thickness);
+    // The bonds broken in this step (before step()): the adjacency pass visits only
+    // broken bonds and contacts while the contact list stays the same.
+    void note_broken_bonds(std::span<const std::int32_t> bonds);
 
   private:
     // Updates the records' adjoining flags and fills pairs_/sources_; true when the
     // adjoining set differs from the network's.
     // With `unchanged_list` (the contact records are those of the last call) and no
     // flag flipped, the pairs are the last ones: nothing is listed or compared.
+    void list_broken_bonds(const Bonds& bonds);
     bool collect_adjoining(const Particles& particles, Bonds& bonds, Contacts& contacts,
                            bool unchanged_list = false);
     void rebuild_network(std::span<const Vec2> position, std::span<const double> radius);
@@ -208,6 +212,7 @@ class FluidCoupling {
     std::array<double, 4> side_inflow_rate_{};
     double last_dt_ = 0.0;
     std::int64_t contact_list_revision_ = unknown_revision; // of the last collect
+    std::vector<std::int32_t> broken_bonds_;                // every bond record that is not intact
     bool wet_region_step_ = false; // the last pressure step was step_wet_region's
     IndexSet force_channels_;      // after a wet-region step: the channels that may push
     std::vector<std::int32_t> forced_particles_;

@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <omp.h>
+#include <span>
+#include <stdexcept>
+#include <string>
 
 namespace hfdem {
 
@@ -133,6 +136,16 @@ void Simulation::enable_fluid(const FluidParameters& parameters,
                  parameters_.rock.thickness);
 }
 
+void Simulation::break_bond(std::size_t k) {
+    if (k >= bonds_.size())
+        throw std::out_of_range("break_bond: no bond " + std::to_string(k));
+    if (!bonds_[k].intact)
+        return;
+    bonds_[k].intact = false;
+    const auto index = static_cast<std::int32_t>(k);
+    fluid_.note_broken_bonds(std::span<const std::int32_t>(&index, 1));
+}
+
 void Simulation::step_fluid_only(double dt) {
     fluid_.step(particles_, bonds_, contacts_, dt, rebuilds_);
 }
@@ -142,6 +155,8 @@ void Simulation::couple_fluid() {
     // pressure and drag forces (E19, E20) added to the particles before they move.
     if (!fluid_.enabled())
         return;
+    for (const auto& broken : broken_by_thread_)
+        fluid_.note_broken_bonds(broken);
     fluid_.step(particles_, bonds_, contacts_, dt_, rebuilds_);
     const auto force = fluid_.fluid_force();
     const auto moment = fluid_.fluid_moment();

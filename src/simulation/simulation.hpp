@@ -72,7 +72,12 @@ class Simulation {
     Particles& particles() { return particles_; }
     const Particles& particles() const { return particles_; }
     const Bonds& bonds() const { return bonds_; }
+    // Breaking a bond by hand goes through break_bond(), so that the fluid stage hears
+    // of it (it visits only the broken bonds while the contacts stay listed).
     Bonds& bonds() { return bonds_; }
+    // Breaks bond k outside the strength test (tests, set-ups): the record becomes a
+    // contact of the same pair; no crack is catalogued.
+    void break_bond(std::size_t k);
     const Contacts& contacts() const { return contacts_; }
     const WallContacts& wall_contacts() const { return wall_contacts_; }
     Walls& walls() { return walls_; }

@@ -223,7 +223,7 @@ TEST(FluidCouplingValidation, TopologyChangesThroughTheCouplingConserveFluid) {
     };
 
     // Break the bond and pull a away from b by 3 g_s: no longer adjoining.
-    sim.bonds()[bond].intact = false;
+    sim.break_bond(bond);
     x[at(a)] += (3.0 * params.separation_limit) * away;
     const double jump_merge = across_a_change("merge");
     EXPECT_FALSE(sim.bonds()[bond].adjoining);
