@@ -44,6 +44,16 @@ struct FluidBoundary {
 // Indexed by WallSide (left, right, bottom, top).
 using FluidBoundaries = std::array<FluidBoundary, 4>;
 
+// The boundary of a reservoir node (is_reservoir_node(node)): open (fixed pressure) or
+// sealed, and its pressure.
+inline bool open_boundary(const FluidBoundaries& boundaries, int node) {
+    return boundaries[static_cast<std::size_t>(reservoir_side(node))].kind ==
+           FluidBoundaryKind::fixed_pressure;
+}
+inline double boundary_pressure(const FluidBoundaries& boundaries, int node) {
+    return boundaries[static_cast<std::size_t>(reservoir_side(node))].pressure;
+}
+
 // A constant-rate source into one domain (spec section 10: the borehole).
 struct Injection {
     int domain = -1;   // -1: none

@@ -16,15 +16,6 @@ namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
-bool open_boundary(const FluidBoundaries& boundaries, int node) {
-    return boundaries[static_cast<int>(reservoir_side(node))].kind ==
-           FluidBoundaryKind::fixed_pressure;
-}
-
-double boundary_pressure(const FluidBoundaries& boundaries, int node) {
-    return boundaries[static_cast<int>(reservoir_side(node))].pressure;
-}
-
 void check_sizes(std::size_t channels, std::size_t conductances, int domains,
                  std::size_t inventory) {
     if (conductances != channels) {
@@ -280,32 +271,51 @@ void PressureSolver::compute_flows(std::span<const double> p, std::span<const do
                                    const FluidBoundaries& boundaries, double dt) {
     std::fill(net_volume_.begin(), net_volume_.end(), 0.0);
     step_outflow_ = {};
+    for (std::size_t k = 0; k < node_a_.size(); ++k)
+        flow_through(k, p, conductance, boundaries, dt);
+}
+
+// E14 for channel k: one number per channel, taken from one end and given to the other
+// (or booked as the outflow of a side); nothing through a sealed side or a self-loop.
+void PressureSolver::flow_through(std::size_t k, std::span<const double> p,
+                                  std::span<const double> conductance,
+                                  const FluidBoundaries& boundaries, double dt) {
+    const int a = node_a_[k];
+    const int b = node_b_[k];
+    if (a == b || (is_reservoir_node(a) && !open_boundary(boundaries, a)) ||
+        (is_reservoir_node(b) && !open_boundary(boundaries, b))) {
+        channel_volume_[k] = 0.0;
+        return;
+    }
     const auto node_pressure = [&](int node) {
         return is_reservoir_node(node) ? boundary_pressure(boundaries, node)
                                        : std::max(0.0, p[static_cast<std::size_t>(node)]);
     };
-    for (std::size_t k = 0; k < node_a_.size(); ++k) {
-        const int a = node_a_[k];
-        const int b = node_b_[k];
-        if (a == b || (is_reservoir_node(a) && !open_boundary(boundaries, a)) ||
-            (is_reservoir_node(b) && !open_boundary(boundaries, b))) {
-            channel_volume_[k] = 0.0;
-            continue;
+    const double q = dt * conductance[k] * (node_pressure(a) - node_pressure(b));
+    channel_volume_[k] = q;
+    if (is_reservoir_node(a))
+        step_outflow_[static_cast<int>(reservoir_side(a))] -= q;
+    else
+        net_volume_[static_cast<std::size_t>(a)] -= q;
+    if (is_reservoir_node(b))
+        step_outflow_[static_cast<int>(reservoir_side(b))] += q;
+    else
+        net_volume_[static_cast<std::size_t>(b)] += q;
+}
+
+// The active-set switch of domain d after a solve (solve_implicit): it leaves the set at
+// P < 0 and joins it when the step's inflow would overfill it. +1 joined, -1 left.
+int PressureSolver::switch_saturation(std::size_t d) {
+    if (active_[d] != 0) {
+        if (linear_->x[d] < 0.0) {
+            active_[d] = 0;
+            return -1;
         }
-        // E14: one number per channel, taken from one end and given to the other.
-        const double q = dt * conductance[k] * (node_pressure(a) - node_pressure(b));
-        channel_volume_[k] = q;
-        if (is_reservoir_node(a)) {
-            step_outflow_[static_cast<int>(reservoir_side(a))] -= q;
-        } else {
-            net_volume_[static_cast<std::size_t>(a)] -= q;
-        }
-        if (is_reservoir_node(b)) {
-            step_outflow_[static_cast<int>(reservoir_side(b))] += q;
-        } else {
-            net_volume_[static_cast<std::size_t>(b)] += q;
-        }
+    } else if (linear_->excess[d] + net_volume_[d] > 0.0) {
+        active_[d] = 1;
+        return 1;
     }
+    return 0;
 }
 
 void PressureSolver::solve_linear(FluidStepReport& report) {
@@ -405,17 +415,8 @@ void PressureSolver::solve_implicit(const DomainInventory& inventory,
         }
         compute_flows(lin.x, conductance, boundaries, dt);
         int changed = 0;
-        for (std::size_t d = 0; d < n; ++d) {
-            if (active_[d] != 0) {
-                if (lin.x[d] < 0.0) {
-                    active_[d] = 0;
-                    ++changed;
-                }
-            } else if (lin.excess[d] + net_volume_[d] > 0.0) {
-                active_[d] = 1;
-                ++changed;
-            }
-        }
+        for (std::size_t d = 0; d < n; ++d)
+            changed += switch_saturation(d) != 0 ? 1 : 0;
         if (changed == 0) {
             report.active_set_converged = true;
             break;

@@ -152,6 +152,9 @@ class PressureSolver {
                         const FluidBoundaries& boundaries, const Injection& injection, double dt,
                         FluidStepReport& report);
     void solve_linear(FluidStepReport& report);
+    void flow_through(std::size_t k, std::span<const double> p, std::span<const double> conductance,
+                      const FluidBoundaries& boundaries, double dt);
+    int switch_saturation(std::size_t d);
     void check_step(const DomainInventory& inventory, std::span<const double> conductance,
                     const Injection& injection, double dt) const;
     // The wet-region pieces (pressure_solver_local.cpp).

@@ -19,15 +19,6 @@ std::size_t at(int i) {
     return static_cast<std::size_t>(i);
 }
 
-bool open_side(const FluidBoundaries& boundaries, int node) {
-    return boundaries[static_cast<int>(reservoir_side(node))].kind ==
-           FluidBoundaryKind::fixed_pressure;
-}
-
-double side_pressure(const FluidBoundaries& boundaries, int node) {
-    return boundaries[static_cast<int>(reservoir_side(node))].pressure;
-}
-
 } // namespace
 
 // d joins T: its known part of the balance and its starting point.
@@ -76,9 +67,9 @@ void PressureSolver::make_live(int d, ChannelConductanceSource& source,
             sum += conductance[c];
         } else {
             const int side = is_reservoir_node(a) ? a : b;
-            if (open_side(boundaries, side)) {
+            if (open_boundary(boundaries, side)) {
                 sum += conductance[c];
-                inflow += conductance[c] * side_pressure(boundaries, side);
+                inflow += conductance[c] * boundary_pressure(boundaries, side);
             }
         }
     }
@@ -140,7 +131,7 @@ PressureSolver::step_wet_region(DomainInventory& inventory, std::span<const doub
         const int a = node_a_[static_cast<std::size_t>(k)];
         const int b = node_b_[static_cast<std::size_t>(k)];
         const int side = is_reservoir_node(a) ? a : b;
-        if (open_side(boundaries, side) && side_pressure(boundaries, side) != 0.0)
+        if (open_boundary(boundaries, side) && boundary_pressure(boundaries, side) != 0.0)
             seed(is_reservoir_node(a) ? b : a);
     }
 
@@ -226,28 +217,8 @@ bool PressureSolver::solve_wet_region(const DomainInventory& inventory,
         for (const int d : touched_)
             net_volume_[at(d)] = 0.0;
         step_outflow_ = {};
-        const auto node_pressure = [&](int node) {
-            return is_reservoir_node(node) ? side_pressure(boundaries, node)
-                                           : std::max(0.0, lin.x[at(node)]);
-        };
         live_channels_.for_each([&](std::size_t k) { // increasing: the full step's sums
-            const int a = node_a_[k];
-            const int b = node_b_[k];
-            if ((is_reservoir_node(a) && !open_side(boundaries, a)) ||
-                (is_reservoir_node(b) && !open_side(boundaries, b))) {
-                channel_volume_[k] = 0.0;
-                return;
-            }
-            const double v = dt * conductance[k] * (node_pressure(a) - node_pressure(b));
-            channel_volume_[k] = v;
-            if (is_reservoir_node(a))
-                step_outflow_[static_cast<int>(reservoir_side(a))] -= v;
-            else
-                net_volume_[at(a)] -= v;
-            if (is_reservoir_node(b))
-                step_outflow_[static_cast<int>(reservoir_side(b))] += v;
-            else
-                net_volume_[at(b)] += v;
+            flow_through(k, lin.x, conductance, boundaries, dt);
         });
 
         // The saturation switch over T (no domain outside it gains or has fluid to spare).
@@ -255,18 +226,10 @@ bool PressureSolver::solve_wet_region(const DomainInventory& inventory,
         const std::size_t count = touched_.size(); // those touched later have no flows yet
         for (std::size_t t = 0; t < count; ++t) {
             const int d = touched_[t];
-            const std::size_t i = at(d);
-            if (active_[i] != 0) {
-                if (lin.x[i] < 0.0) {
-                    active_[i] = 0;
-                    ++changed;
-                }
-            } else if (lin.excess[i] + net_volume_[i] > 0.0) {
-                active_[i] = 1;
-                ++changed;
-                if (!live_.contains(i))
-                    make_live(d, source, conductance, inventory, boundaries, injection, dt);
-            }
+            const int switched = switch_saturation(at(d));
+            changed += switched != 0 ? 1 : 0;
+            if (switched > 0 && !live_.contains(at(d)))
+                make_live(d, source, conductance, inventory, boundaries, injection, dt);
         }
         if (changed == 0) {
             report.active_set_converged = true;
