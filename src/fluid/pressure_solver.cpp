@@ -303,6 +303,25 @@ void PressureSolver::flow_through(std::size_t k, std::span<const double> p,
         net_volume_[static_cast<std::size_t>(b)] += q;
 }
 
+// Channel k's off-diagonal entries (a, b) and (b, a): -dt C when both ends are in the
+// active set, else 0. Channels in increasing order: the first of parallel channels
+// writes the shared entry, the others add.
+void PressureSolver::couple_entries(std::size_t k, std::span<const double> conductance, double dt,
+                                    double* value) const {
+    if (slot_ab_[k] < 0)
+        return;
+    const bool coupled = active_[static_cast<std::size_t>(node_a_[k])] != 0 &&
+                         active_[static_cast<std::size_t>(node_b_[k])] != 0;
+    const double v = coupled ? -dt * conductance[k] : 0.0;
+    if (first_in_slot_[k] != 0) {
+        value[slot_ab_[k]] = v;
+        value[slot_ba_[k]] = v;
+    } else {
+        value[slot_ab_[k]] += v;
+        value[slot_ba_[k]] += v;
+    }
+}
+
 // The active-set switch of domain d after a solve (solve_implicit): it leaves the set at
 // P < 0 and joins it when the step's inflow would overfill it. +1 joined, -1 left.
 int PressureSolver::switch_saturation(std::size_t d) {
@@ -391,21 +410,8 @@ void PressureSolver::solve_implicit(const DomainInventory& inventory,
         }
         // Every off-diagonal entry belongs to one or more channels (parallel channels
         // share it): the first one writes it, the others add, so nothing is zeroed first.
-        for (std::size_t k = 0; k < node_a_.size(); ++k) {
-            if (slot_ab_[k] < 0) {
-                continue;
-            }
-            const bool coupled = active_[static_cast<std::size_t>(node_a_[k])] != 0 &&
-                                 active_[static_cast<std::size_t>(node_b_[k])] != 0;
-            const double v = coupled ? -dt * conductance[k] : 0.0;
-            if (first_in_slot_[k] != 0) {
-                value[slot_ab_[k]] = v;
-                value[slot_ba_[k]] = v;
-            } else {
-                value[slot_ab_[k]] += v;
-                value[slot_ba_[k]] += v;
-            }
-        }
+        for (std::size_t k = 0; k < node_a_.size(); ++k)
+            couple_entries(k, conductance, dt, value);
         solve_linear(report);
         ++report.active_set_iterations;
         for (std::size_t d = 0; d < n; ++d) {

@@ -155,6 +155,8 @@ class PressureSolver {
     void flow_through(std::size_t k, std::span<const double> p, std::span<const double> conductance,
                       const FluidBoundaries& boundaries, double dt);
     int switch_saturation(std::size_t d);
+    void couple_entries(std::size_t k, std::span<const double> conductance, double dt,
+                        double* value) const;
     void check_step(const DomainInventory& inventory, std::span<const double> conductance,
                     const Injection& injection, double dt) const;
     // The wet-region pieces (pressure_solver_local.cpp).

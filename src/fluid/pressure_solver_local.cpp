@@ -188,17 +188,7 @@ bool PressureSolver::solve_wet_region(const DomainInventory& inventory,
                 lin.rhs[at(d)] = 0.0;
             }
         live_channels_.for_each([&](std::size_t k) { // increasing: first_in_slot_ holds
-            if (slot_ab_[k] < 0)
-                return;
-            const bool coupled = active_[at(node_a_[k])] != 0 && active_[at(node_b_[k])] != 0;
-            const double v = coupled ? -dt * conductance[k] : 0.0;
-            if (first_in_slot_[k] != 0) {
-                value[slot_ab_[k]] = v;
-                value[slot_ba_[k]] = v;
-            } else {
-                value[slot_ab_[k]] += v;
-                value[slot_ba_[k]] += v;
-            }
+            couple_entries(k, conductance, dt, value);
         });
         if (!lin.active_rows.empty()) {
             const CscView view{domain_count_, lin.matrix.outerIndexPtr(),
