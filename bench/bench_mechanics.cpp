@@ -5,6 +5,7 @@
 //    "particle_steps_per_s": X, "seconds": [...]}
 // Usage: bench_mechanics [steps] [repeats]
 #include "io/case_config.hpp"
+#include "model_b_specimen.hpp"
 #include "scenarios/specimen_setup.hpp"
 
 #include <algorithm>
@@ -20,17 +21,7 @@ int main(int argc, char** argv) {
     const std::int64_t steps = argc > 1 ? std::atoll(argv[1]) : 2000;
     const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
 
-    CaseConfig config;
-    config.packing.shape.outline = SpecimenShape::Outline::rectangle;
-    config.packing.shape.width = 0.2;
-    config.packing.shape.height = 0.2;
-    config.packing.shape.borehole_diameter = 0.02;
-    config.packing.radius_min = 0.5e-3;
-    config.packing.radius_max = 1.0e-3;
-    config.rock.young_modulus = 84e9;
-    config.rock.stiffness_ratio = 0.7;
-    config.rock.tensile_strength = 21e6;
-    config.rock.shear_strength = 249e6;
+    const CaseConfig config = bench::model_b_specimen();
 
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);

@@ -24,6 +24,7 @@
 // are set-up.
 #include "core/random.hpp"
 #include "io/case_config.hpp"
+#include "model_b_specimen.hpp"
 #include "scenarios/specimen_setup.hpp"
 
 #include <algorithm>
@@ -84,15 +85,7 @@ Options parse(int argc, char** argv) {
 }
 
 CaseConfig model_b() {
-    CaseConfig config;
-    config.packing.shape.outline = SpecimenShape::Outline::rectangle;
-    config.packing.shape.width = 0.2;
-    config.packing.shape.height = 0.2;
-    config.packing.shape.borehole_diameter = 0.02;
-    config.packing.radius_min = 0.5e-3;
-    config.packing.radius_max = 1.0e-3;
-    config.rock.young_modulus = 84e9;
-    config.rock.stiffness_ratio = 0.7;
+    CaseConfig config = bench::model_b_specimen();
     // Unbreakable bonds: the comparison is of the bonded mechanics step.
     config.rock.tensile_strength = 1e30;
     config.rock.shear_strength = 1e30;
