@@ -668,6 +668,14 @@ CaseSchema make_schema() {
         "Dashpot factor: C_n = beta * 2 sqrt(m_ij k_n) (E13); 1 reproduces the "
         "source, 0 switches the dashpots off.",
         [](auto& c) -> auto& { return c.damping.beta; }));
+    k.push_back(choice<DashpotScheme>(
+        "damping.scheme",
+        {{"semi_implicit", DashpotScheme::semi_implicit}, {"lagged", DashpotScheme::lagged}},
+        optional_key(),
+        "Integration of the dashpots: their pull on each spin on the new spin (the "
+        "spins no longer limit the step, which grows several times) or all on the "
+        "lagged velocity (the plain explicit scheme and its small step).",
+        [](auto& c) -> auto& { return c.damping.scheme; }));
 
     // [loading]
     k.push_back(real(

@@ -13,6 +13,10 @@ struct RowBounds {
     double damping_translation = 0.0;
     double stiffness_rotation = 0.0;
     double damping_rotation = 0.0;
+    // The translational dashpots of the semi-implicit scheme: normal and f_t x shear on
+    // the translations only (dashpot_split). The 2 x 2 blocks C_n n n^T + f_t C_s s s^T
+    // have norm max(C_n, f_t C_s): block Gershgorin needs no sqrt 2.
+    double split_damping_translation = 0.0;
 };
 
 double mode_limit(double w2, double g) {
@@ -40,6 +44,9 @@ void add_rows(RowBounds& rows, const CouplingStiffness& c, double m_self, double
     rows.stiffness_translation +=
         k_t * (inv_m + cross_m) * std::sqrt(2.0) +
         c.shear_stiffness * (lever_self * cross_mj_self + lever_other * cross_mj_other);
+    const DashpotSplit split = dashpot_split(c.normal_damping, c.shear_damping);
+    rows.split_damping_translation +=
+        std::max(c.normal_damping, split.translation * c.shear_damping) * (inv_m + cross_m);
     rows.damping_translation +=
         c_t * (inv_m + cross_m) * std::sqrt(2.0) +
         c.shear_damping * (lever_self * cross_mj_self + lever_other * cross_mj_other);
@@ -57,8 +64,8 @@ void add_rows(RowBounds& rows, const CouplingStiffness& c, double m_self, double
 }
 } // namespace
 
-double stable_time_step(const Particles& particles,
-                        const std::vector<CouplingStiffness>& couplings) {
+double stable_time_step(const Particles& particles, const std::vector<CouplingStiffness>& couplings,
+                        DashpotScheme scheme) {
     std::vector<RowBounds> rows(particles.size());
     const double infinite = std::numeric_limits<double>::infinity();
     for (const auto& c : couplings) {
@@ -76,8 +83,13 @@ double stable_time_step(const Particles& particles,
     }
     double dt = infinite;
     for (const auto& r : rows) {
-        dt = std::min(dt, mode_limit(r.stiffness_translation, r.damping_translation));
-        dt = std::min(dt, mode_limit(r.stiffness_rotation, r.damping_rotation));
+        if (scheme == DashpotScheme::lagged) {
+            dt = std::min(dt, mode_limit(r.stiffness_translation, r.damping_translation));
+            dt = std::min(dt, mode_limit(r.stiffness_rotation, r.damping_rotation));
+        } else {
+            dt = std::min(dt, mode_limit(r.stiffness_translation, r.split_damping_translation));
+            dt = std::min(dt, mode_limit(r.stiffness_rotation, 0.0));
+        }
     }
     return dt;
 }

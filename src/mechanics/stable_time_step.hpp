@@ -1,7 +1,9 @@
 #pragma once
 
+#include "model/material.hpp"
 #include "model/particles.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -21,6 +23,20 @@ struct CouplingStiffness {
     double lever_j = 0.0;
 };
 
+// The semi-implicit scheme's split of one shear dashpot between the translations and
+// the spins (Cauchy-Schwarz, (a + b)^2 <= f_t a^2 + f_r b^2 for 1/f_t + 1/f_r = 1):
+// f_t = C_n / C_s (at least 1.2) makes the shear part on the translations no larger
+// than the normal dashpot, so the translations' limit is that of C_n alone; the spins
+// take f_r = f_t / (f_t - 1), on the new spin (Simulation::update_integration_gains).
+struct DashpotSplit {
+    double translation = 1.0; // f_t
+    double spin = 1.0;        // f_r
+};
+inline DashpotSplit dashpot_split(double normal_damping, double shear_damping) {
+    const double f_t = shear_damping > 0.0 ? std::max(1.2, normal_damping / shear_damping) : 1.2;
+    return {f_t, f_t / (f_t - 1.0)};
+}
+
 // Largest stable step of the leapfrog scheme with dashpots on the lagged velocity.
 // For one mode with stiffness-to-inertia w^2 and damping-to-inertia g, the scheme
 // x+ = 2x - x- - dt^2 w^2 x - dt g (x - x-) is stable iff dt^2 w^2 + 2 dt g < 4, i.e.
@@ -28,8 +44,11 @@ struct CouplingStiffness {
 // of freedom (translation, rotation) by Gershgorin row sums of M^-1/2 K M^-1/2 and
 // M^-1/2 C M^-1/2, which for the rotational rows is the estimate of spec section 5
 // (sum_c C_s (d/2)^2 (1/J_i + 1/sqrt(J_i J_j))) extended with the translation coupling.
-// The result carries no safety factor.
-double stable_time_step(const Particles& particles,
-                        const std::vector<CouplingStiffness>& couplings);
+// The result carries no safety factor. For the semi-implicit dashpot scheme
+// (docs/damping-and-time-step.md) the spins' dashpots drop out of the limit (they are
+// unconditionally stable), and the translations' g is the block-Gershgorin row sum of
+// max(C_n, f_t C_s) on the translations alone.
+double stable_time_step(const Particles& particles, const std::vector<CouplingStiffness>& couplings,
+                        DashpotScheme scheme);
 
 } // namespace hfdem

@@ -21,9 +21,21 @@ struct WallMaterial {
     double friction = 0.0;        // mu_w
 };
 
+// How the integrator treats the dashpot forces (docs/damping-and-time-step.md).
+enum class DashpotScheme {
+    // The dashpots' pull on each particle's spin taken on its new spin (backward Euler
+    // through a per-particle bound D_i), everything else on the lagged velocity: the
+    // spins no longer limit the step (spec section 5), the translations do.
+    semi_implicit,
+    // All dashpots on the lagged velocity v(n - 1/2): the plain explicit scheme, whose
+    // step the shear dashpots on the spins limit (spec section 5).
+    lagged,
+};
+
 // Viscous dashpots (E13).
 struct DampingParameters {
     double beta = 1.0; // multiplies 2 sqrt(m_ij k_n)
+    DashpotScheme scheme = DashpotScheme::semi_implicit;
 };
 
 } // namespace hfdem

@@ -104,7 +104,8 @@ double Simulation::stable_time_step() {
         couplings.push_back({w.particle, -1, w.normal_stiffness, w.shear_stiffness, 0.0,
                              w.normal_damping, w.shear_damping,
                              particles_.radius[static_cast<std::size_t>(w.particle)], 0.0});
-    stable_time_step_estimate_ = hfdem::stable_time_step(particles_, couplings);
+    stable_time_step_estimate_ =
+        hfdem::stable_time_step(particles_, couplings, parameters_.damping.scheme);
     return stable_time_step_estimate_;
 }
 
@@ -256,6 +257,55 @@ void Simulation::rebuild_neighbours() {
     for (std::size_t k = 0; k < 4; ++k)
         wall_position_at_rebuild_[k] = walls_.wall[k].position;
     neighbours_stale_ = false;
+    integration_gains_stale_ = true; // the dashpot bound D follows the lists
+}
+
+void Simulation::update_integration_gains() {
+    // Semi-implicit dashpots (docs/damping-and-time-step.md). The generalized dashpot
+    // force is -C v with C = sum_c c a_c a_c^T (a_c . v the dashpot's rate, v_n or v_s of
+    // E13). By Cauchy-Schwarz, (a_c . v)^2 <= f_t (a_c^trans . v)^2 + f_r (a_c^spin . v)^2
+    // (dashpot_split), so C <= C_t + C_r: the normal and f_t x shear dashpots on the
+    // translations alone, and f_r x the shear dashpots on the spins alone. The
+    // translations keep the lagged velocity (linear momentum stays exact; their limit is
+    // in stable_time_step). The spins take their own share on the new spin,
+    // (J_i + dt D_i)(w+ - w-) = dt M_i(x, v-), with D_i = sum_c f_r C_s l_i^2 the
+    // diagonal of C_r: 2 diag(C_r) - C_r is positive semi-definite (a sum of c b b^T,
+    // b = a with the partner's part negated), which makes the spin dashpots stable at any
+    // dt. l_i bounds the lever of every state of the record (the bond's d / 2 within 1 %,
+    // the contact's r_i - overlap / 2). D depends only on the records, not on the motion,
+    // so it is the same after a restore.
+    const std::size_t n = particles_.size();
+    rotation_gain_.assign(n, 0.0);
+    const auto add = [&](std::int32_t particle, double normal_damping, double shear_damping,
+                         double lever) {
+        rotation_gain_[static_cast<std::size_t>(particle)] +=
+            dashpot_split(normal_damping, shear_damping).spin * shear_damping * lever * lever;
+    };
+    if (parameters_.damping.scheme == DashpotScheme::semi_implicit) {
+        constexpr double bond_lever_margin = 1.01;
+        for (const auto& b : bonds_) {
+            const double half = 0.5 * bond_lever_margin * b.rest_distance;
+            add(b.i, b.normal_damping, b.shear_damping,
+                std::max(half, particles_.radius[static_cast<std::size_t>(b.i)]));
+            add(b.j, b.normal_damping, b.shear_damping,
+                std::max(half, particles_.radius[static_cast<std::size_t>(b.j)]));
+        }
+        for (const auto& c : contacts_) {
+            add(c.i, c.normal_damping, c.shear_damping,
+                particles_.radius[static_cast<std::size_t>(c.i)]);
+            add(c.j, c.normal_damping, c.shear_damping,
+                particles_.radius[static_cast<std::size_t>(c.j)]);
+        }
+        for (const auto& w : wall_contacts_)
+            add(w.particle, w.normal_damping, w.shear_damping,
+                particles_.radius[static_cast<std::size_t>(w.particle)]);
+    }
+    translation_gain_.resize(n);
+    for (std::size_t p = 0; p < n; ++p) {
+        translation_gain_[p] = dt_ / particles_.mass[p];
+        rotation_gain_[p] = dt_ / (particles_.inertia[p] + dt_ * rotation_gain_[p]);
+    }
+    integration_gains_stale_ = false;
 }
 
 void Simulation::compute_bond_forces() {
@@ -383,8 +433,11 @@ void Simulation::gather_forces() {
 }
 
 void Simulation::integrate_particles() {
-    // Leapfrog (central difference): the velocities are those of the half step, and
-    // the dashpots above used the lagged ones v(n - 1/2).
+    // Leapfrog (central difference): the velocities are those of the half step. The
+    // dashpots above used the lagged ones v(n - 1/2); the gains move each particle's own
+    // share onto v(n + 1/2) in the semi-implicit scheme (update_integration_gains).
+    if (integration_gains_stale_)
+        update_integration_gains();
     const auto n = static_cast<std::int64_t>(particles_.size());
     Particles& P = particles_;
     const double dt = dt_;
@@ -395,8 +448,8 @@ void Simulation::integrate_particles() {
               : max_drift) if (n >= parameters_.parallel_min_items)
     for (std::int64_t q = 0; q < n; ++q) {
         const auto p = static_cast<std::size_t>(q);
-        P.velocity[p] += (dt / P.mass[p]) * P.force[p];
-        P.spin[p] += dt * P.moment[p] / P.inertia[p];
+        P.velocity[p] += translation_gain_[p] * P.force[p];
+        P.spin[p] += rotation_gain_[p] * P.moment[p];
         P.position[p] += dt * P.velocity[p];
         P.rotation[p] += dt * P.spin[p];
         max_drift = std::max(max_drift, norm_squared(P.position[p] - position_at_rebuild_[p]));

@@ -44,7 +44,10 @@ class Simulation {
     // The value the last stable_time_step() call returned (the set-up's estimate), 0
     // before any call. For checks that must not recompute it (numerical_guard).
     double stable_time_step_estimate() const { return stable_time_step_estimate_; }
-    void set_time_step(double dt) { dt_ = dt; }
+    void set_time_step(double dt) {
+        dt_ = dt;
+        integration_gains_stale_ = true;
+    }
     double time_step() const { return dt_; }
 
     void step();
@@ -69,6 +72,7 @@ class Simulation {
     SimulationState state() const;
     void restore(const SimulationState& state, const FluidParameters* fluid = nullptr);
 
+    // Masses and inertias are fixed at construction (the integration gains cache them).
     Particles& particles() { return particles_; }
     const Particles& particles() const { return particles_; }
     const Bonds& bonds() const { return bonds_; }
@@ -92,6 +96,10 @@ class Simulation {
     // The servo's limits may change between phases of a run (a slow approach while
     // confining, the case's limits afterwards); nothing else of the parameters may.
     void set_servo_parameters(const ServoParameters& servo) { parameters_.servo = servo; }
+
+    // The rotational inertia the spins are integrated with, J + dt D (docs/damping-and-
+    // time-step.md; J for the lagged dashpot scheme), as of the last step.
+    double integrated_inertia(std::size_t p) const { return dt_ / rotation_gain_.at(p); }
 
     double time() const { return time_; }
     std::int64_t step_count() const { return step_; }
@@ -118,6 +126,7 @@ class Simulation {
 
     void rebuild_neighbours();
     void build_bonded_partners();
+    void update_integration_gains();
 
     Particles particles_;
     Walls walls_;
@@ -143,6 +152,12 @@ class Simulation {
     std::vector<double> wall_position_at_rebuild_;
     bool neighbours_stale_ = true;
     std::vector<std::vector<std::int32_t>> broken_by_thread_;
+    // dt / m and dt / (J + dt D) of every particle: the velocity and spin change per
+    // unit force and moment (D = 0 for the lagged dashpot scheme). They depend on dt and
+    // on the lists of bonds, contacts and wall contacts.
+    std::vector<double> translation_gain_;
+    std::vector<double> rotation_gain_;
+    bool integration_gains_stale_ = true;
 
     double dt_ = 0.0;
     double stable_time_step_estimate_ = 0.0;

@@ -137,6 +137,7 @@ void Simulation::restore(const SimulationState& s, const FluidParameters* fluid)
     wall_position_at_rebuild_ = s.wall_position_at_rebuild;
     neighbours_stale_ = s.neighbours_stale;
     rebuilds_ = s.neighbour_rebuilds;
+    integration_gains_stale_ = true;
     dt_ = s.time_step;
     stable_time_step_estimate_ = s.stable_time_step_estimate;
     time_ = s.time;

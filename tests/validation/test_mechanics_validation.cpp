@@ -20,9 +20,11 @@ namespace {
 constexpr double density = 2620.0;
 constexpr double thickness = 1.0;
 
-MechanicsParameters parameters(double beta, bool unbreakable) {
+MechanicsParameters parameters(double beta, bool unbreakable,
+                               DashpotScheme scheme = DashpotScheme::semi_implicit) {
     MechanicsParameters p;
     p.damping.beta = beta;
+    p.damping.scheme = scheme;
     if (unbreakable) {
         p.rock.tensile_strength = 1e30;
         p.rock.shear_strength = 1e30;
@@ -31,9 +33,11 @@ MechanicsParameters parameters(double beta, bool unbreakable) {
 }
 
 // A bonded cluster of `count` disks with model A radii (0.5-2.5 mm), no walls.
-Simulation model_a_cluster(std::size_t count, double beta, std::uint64_t seed) {
+Simulation model_a_cluster(std::size_t count, double beta, std::uint64_t seed,
+                           DashpotScheme scheme = DashpotScheme::semi_implicit) {
     const auto disks = tangent_cluster(uniform_radii(count, 0.5e-3, 2.5e-3, seed), 0.05e-3);
-    Simulation sim(make_particles(disks, density, thickness), Walls{}, parameters(beta, true));
+    Simulation sim(make_particles(disks, density, thickness), Walls{},
+                   parameters(beta, true, scheme));
     sim.bond_touching_pairs(1e-9);
     return sim;
 }
@@ -54,6 +58,17 @@ double angular_momentum(const Particles& p) {
     return total;
 }
 
+// The same with the inertia the spins are integrated with (J + dt D, semi-implicit
+// dashpots): the angular momentum that scheme conserves exactly.
+double integrated_angular_momentum(const Simulation& sim) {
+    const Particles& p = sim.particles();
+    double total = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k)
+        total +=
+            p.mass[k] * cross(p.position[k], p.velocity[k]) + sim.integrated_inertia(k) * p.spin[k];
+    return total;
+}
+
 // Total energy in the form leapfrog conserves for a linear undamped system (see
 // mechanics_clusters.hpp): steps once and returns E_n.
 double step_and_energy(Simulation& sim) {
@@ -69,32 +84,44 @@ TEST(MechanicsValidation, IsolatedClusterConservesMomentum) {
     // 40 bonded disks, random velocities and spins (0.05 m/s), dashpots on (beta = 1):
     // every interaction is internal (equal and opposite forces, no net moment about any
     // point), so linear and angular momentum stay at their initial values to round-off.
-    Simulation sim = model_a_cluster(40, 1.0, 21);
-    randomize_velocities(sim.particles(), 0.05, 22);
-    sim.set_time_step(0.5 * sim.stable_time_step());
-    sim.step();
-    const Vec2 p0 = linear_momentum(sim.particles());
-    const double l0 = angular_momentum(sim.particles());
-    // Scales: sum m |v| and sum (m |x| |v| + J |omega|).
-    double p_scale = 0.0, l_scale = 0.0;
-    for (std::size_t k = 0; k < sim.particles().size(); ++k) {
-        const auto& P = sim.particles();
-        p_scale += P.mass[k] * norm(P.velocity[k]);
-        l_scale += P.mass[k] * norm(P.position[k]) * norm(P.velocity[k]) +
-                   P.inertia[k] * std::abs(P.spin[k]);
-    }
-    double worst_p = 0.0, worst_l = 0.0;
-    for (int step = 0; step < 5000; ++step) {
+    // The semi-implicit dashpots integrate the spins with J + dt D: linear momentum is
+    // exact, the angular momentum exact with that inertia, and the true one (with J)
+    // drifts by O(dt) while the spins relax.
+    for (DashpotScheme scheme : {DashpotScheme::lagged, DashpotScheme::semi_implicit}) {
+        const bool lagged = scheme == DashpotScheme::lagged;
+        Simulation sim = model_a_cluster(40, 1.0, 21, scheme);
+        randomize_velocities(sim.particles(), 0.05, 22);
+        sim.set_time_step(0.5 * sim.stable_time_step());
         sim.step();
-        worst_p = std::max(worst_p, norm(linear_momentum(sim.particles()) - p0));
-        worst_l = std::max(worst_l, std::abs(angular_momentum(sim.particles()) - l0));
+        const auto conserved = [&] {
+            return lagged ? angular_momentum(sim.particles()) : integrated_angular_momentum(sim);
+        };
+        const Vec2 p0 = linear_momentum(sim.particles());
+        const double l0 = conserved(), true_l0 = angular_momentum(sim.particles());
+        // Scales: sum m |v| and sum (m |x| |v| + J |omega|).
+        double p_scale = 0.0, l_scale = 0.0;
+        for (std::size_t k = 0; k < sim.particles().size(); ++k) {
+            const auto& P = sim.particles();
+            p_scale += P.mass[k] * norm(P.velocity[k]);
+            l_scale += P.mass[k] * norm(P.position[k]) * norm(P.velocity[k]) +
+                       P.inertia[k] * std::abs(P.spin[k]);
+        }
+        double worst_p = 0.0, worst_l = 0.0, worst_true_l = 0.0;
+        for (int step = 0; step < 5000; ++step) {
+            sim.step();
+            worst_p = std::max(worst_p, norm(linear_momentum(sim.particles()) - p0));
+            worst_l = std::max(worst_l, std::abs(conserved() - l0));
+            worst_true_l =
+                std::max(worst_true_l, std::abs(angular_momentum(sim.particles()) - true_l0));
+        }
+        std::printf("[measured] %s dashpots, momentum drift over 5000 steps: linear %.2e, "
+                    "angular %.2e (with J: %.2e) (relative to sum m|v|, sum m|x||v| + J|w|)\n",
+                    lagged ? "lagged" : "semi-implicit", worst_p / p_scale, worst_l / l_scale,
+                    worst_true_l / l_scale);
+        EXPECT_LE(worst_p, 1e-12 * p_scale);
+        EXPECT_LE(worst_l, 1e-12 * l_scale);
+        EXPECT_EQ(sim.intact_bond_count(), sim.bonds().size());
     }
-    std::printf("[measured] momentum drift over 5000 steps: linear %.2e, angular %.2e "
-                "(relative to sum m|v|, sum m|x||v| + J|w|)\n",
-                worst_p / p_scale, worst_l / l_scale);
-    EXPECT_LE(worst_p, 1e-12 * p_scale);
-    EXPECT_LE(worst_l, 1e-12 * l_scale);
-    EXPECT_EQ(sim.intact_bond_count(), sim.bonds().size());
 }
 
 TEST(MechanicsValidation, EnergyConservedWithoutDampingAndDecaysWithIt) {
@@ -111,7 +138,7 @@ TEST(MechanicsValidation, EnergyConservedWithoutDampingAndDecaysWithIt) {
     // plateau E wiggles by ~1e-6 of itself (the incremental shear spring under a
     // self-stress is not exactly the potential sum F^2/2k), hence the 1e-9 E0 allowance.
     {
-        Simulation sim = model_a_cluster(30, 0.0, 31);
+        Simulation sim = model_a_cluster(30, 0.0, 31, DashpotScheme::lagged);
         randomize_velocities(sim.particles(), 1e-3, 32);
         sim.set_time_step(0.5 * sim.stable_time_step());
         const double e0 = step_and_energy(sim);
@@ -124,7 +151,7 @@ TEST(MechanicsValidation, EnergyConservedWithoutDampingAndDecaysWithIt) {
         EXPECT_LE(worst, 1e-6 * e0);
     }
     {
-        Simulation sim = model_a_cluster(30, 1.0, 31);
+        Simulation sim = model_a_cluster(30, 1.0, 31, DashpotScheme::lagged);
         randomize_velocities(sim.particles(), 1e-3, 32);
         remove_rigid_motion(sim.particles());
         sim.set_time_step(0.5 * sim.stable_time_step());
@@ -145,6 +172,34 @@ TEST(MechanicsValidation, EnergyConservedWithoutDampingAndDecaysWithIt) {
         EXPECT_EQ(rises, 0);
         EXPECT_LT(energy, 1e-4 * e0);
     }
+}
+
+TEST(MechanicsValidation, SemiImplicitDashpotsNeverAddEnergy) {
+    const SingleThread serial;
+    // The test above with the semi-implicit dashpots at half their own (larger) step:
+    // the physical energy never rises above its start nor over a window, and decays to
+    // the plateau of the self-stress the first step locks in (see above; it scales as
+    // dt^2, and the step is several times larger: 1.0e-3 E0 measured).
+    Simulation sim = model_a_cluster(30, 1.0, 31);
+    randomize_velocities(sim.particles(), 1e-3, 32);
+    remove_rigid_motion(sim.particles());
+    sim.set_time_step(0.5 * sim.stable_time_step());
+    const double e0 = step_and_energy(sim);
+    double window_start = e0, energy = e0;
+    int rises = 0;
+    for (int step = 1; step <= 20000; ++step) {
+        energy = step_and_energy(sim);
+        ASSERT_LE(energy, e0 * (1.0 + 1e-12)) << step;
+        if (step % 200 == 0) {
+            rises += energy > window_start + 1e-9 * e0;
+            window_start = energy;
+        }
+    }
+    std::printf("[measured] damped 30-disk cluster, semi-implicit dashpots at dt %.3e s: "
+                "E / E0 = %.2e after 20000 steps, %d of 100 windows rose\n",
+                sim.time_step(), energy / e0, rises);
+    EXPECT_EQ(rises, 0);
+    EXPECT_LT(energy, 1e-2 * e0);
 }
 
 TEST(MechanicsValidation, OneAndTwoThreadsBitIdentical) {

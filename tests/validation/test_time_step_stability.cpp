@@ -36,9 +36,10 @@ constexpr double density = 2620.0;
 constexpr double thickness = 1.0;
 constexpr double stability_tolerance = 1e-9; // spectral radius <= 1 + this
 
-MechanicsParameters parameters(double beta) {
+MechanicsParameters parameters(double beta, DashpotScheme scheme) {
     MechanicsParameters p;
     p.damping.beta = beta;
+    p.damping.scheme = scheme;
     p.rock.tensile_strength = 1e30; // perturbations must not break bonds
     p.rock.shear_strength = 1e30;
     return p;
@@ -88,8 +89,9 @@ struct Cluster {
     double r_min;
 };
 
-Cluster make_cluster(const std::vector<Disk>& disks, double beta, double skin = 0.25e-3) {
-    MechanicsParameters params = parameters(beta);
+Cluster make_cluster(const std::vector<Disk>& disks, double beta, double skin = 0.25e-3,
+                     DashpotScheme scheme = DashpotScheme::lagged) {
+    MechanicsParameters params = parameters(beta, scheme);
     params.neighbour_skin = skin;
     Simulation sim(make_particles(disks, density, thickness), Walls{}, params);
     sim.bond_touching_pairs(1e-9);
@@ -355,4 +357,173 @@ TEST(TimeStep, RunsAgreeWithTheEigenAnalysis) {
                 at_estimate, beyond);
     EXPECT_LT(at_estimate, 1e-3);
     EXPECT_GT(beyond, 1e6);
+}
+
+// Semi-implicit dashpots (docs/damping-and-time-step.md): the estimate leaves the
+// dashpots out, and the one-step map must be stable there for any damping, where the
+// plain scheme is not.
+
+TEST(TimeStepSemiImplicit, EqualPairIsStableAtTheEstimateForAnyDamping) {
+    const SingleThread serial;
+    // Undamped, the estimate is the lagged scheme's (the shear mode's 2 / sqrt(6 k_s / m)
+    // = 1.10096 sqrt(m / k_n) at most); damped, the translations' dashpots set it, and the
+    // map must be stable there at any beta while the plain scheme is not.
+    const double r = 1e-3;
+    const double m = density * pi * r * r * thickness, kn = 66e9;
+    const std::vector<Disk> pair{{{0.0, 0.0}, r}, {{2.0 * r, 0.0}, r}};
+    for (double beta : {0.0, 1.0, 5.0}) {
+        const Cluster semi = make_cluster(pair, beta, 0.25e-3, DashpotScheme::semi_implicit);
+        const Cluster lagged = make_cluster(pair, beta);
+        Simulation copy = semi.rest, lagged_copy = lagged.rest;
+        const double estimate = copy.stable_time_step();
+        const double lagged_estimate = lagged_copy.stable_time_step();
+        const Spectrum at_estimate = spectrum(semi, estimate);
+        const Spectrum lagged_there = spectrum(lagged, estimate);
+        std::printf("[measured] equal pair, semi-implicit, beta = %.0f: estimate %.6f sqrt(m/k_n) "
+                    "= %.2f x the lagged scheme's, spectral radius there %.15f (the lagged "
+                    "scheme's %.6f)\n",
+                    beta, estimate / std::sqrt(m / kn), estimate / lagged_estimate,
+                    at_estimate.radius, lagged_there.radius);
+        EXPECT_LE(estimate / std::sqrt(m / kn), 1.10096);
+        EXPECT_LE(at_estimate.radius, 1.0 + stability_tolerance);
+        if (beta > 0.0) {
+            EXPECT_GT(estimate / lagged_estimate, 2.0);
+            EXPECT_GT(lagged_there.radius, 1.01) << "the plain scheme should fail at this step";
+        }
+    }
+}
+
+namespace {
+
+void check_semi_implicit_cluster(const char* name, const std::vector<Disk>& disks) {
+    const Cluster lagged = make_cluster(disks, 1.0);
+    const Cluster semi = make_cluster(disks, 1.0, 0.25e-3, DashpotScheme::semi_implicit);
+    Simulation a = lagged.rest, b = semi.rest;
+    const double lagged_estimate = a.stable_time_step();
+    const double estimate = b.stable_time_step();
+    const Spectrum at_estimate = spectrum(semi, estimate);
+    const Spectrum lagged_there = spectrum(lagged, estimate);
+    const double critical = critical_step(semi, estimate);
+    const double unit = natural_time(semi);
+    std::printf("[measured] %s, semi-implicit: dt_auto = %.4e s = %.4f sqrt(m_min/k_max) = "
+                "%.2f x the lagged scheme's %.4e s; spectral radius there %.15f (lagged "
+                "scheme %.4f); true critical = %.4e s = critical / dt_auto %.3f\n",
+                name, estimate, estimate / unit, estimate / lagged_estimate, lagged_estimate,
+                at_estimate.radius, lagged_there.radius, critical, critical / estimate);
+    EXPECT_LE(at_estimate.radius, 1.0 + stability_tolerance);
+    EXPECT_LT(at_estimate.invariance, 1e-9);
+    EXPECT_GT(lagged_there.radius, 1.01) << "the plain scheme should fail at this step";
+    EXPECT_GT(estimate / lagged_estimate, 3.0) << "the scheme should allow a larger step";
+}
+
+} // namespace
+
+TEST(TimeStepSemiImplicit, AutomaticStepIsStableForModelAClusters) {
+    const SingleThread serial;
+    std::vector<double> radii = uniform_radii(15, 1.5e-3, 2.5e-3, 51);
+    for (std::size_t k = 2; k < radii.size(); k += 3)
+        radii[k] = 0.5e-3;
+    check_semi_implicit_cluster("model A, small among large", tangent_cluster(radii, 0.05e-3));
+    check_semi_implicit_cluster("model A, uniform 0.5-2.5 mm",
+                                tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3));
+}
+
+TEST(TimeStepSemiImplicit, AutomaticStepIsStableForModelBCluster) {
+    const SingleThread serial;
+    check_semi_implicit_cluster("model B, uniform 0.5-1.0 mm",
+                                tangent_cluster(uniform_radii(15, 0.5e-3, 1.0e-3, 53), 0.05e-3));
+}
+
+namespace {
+
+// x(t) of x'' + g x' + w2 x = 0 from x(0) = x0, x'(0) = v0 (overdamped: g^2 > 4 w2).
+double damped_mode(double w2, double g, double x0, double v0, double t) {
+    const double root = std::sqrt(g * g - 4.0 * w2);
+    const double s1 = 0.5 * (-g + root), s2 = 0.5 * (-g - root);
+    const double b = (v0 - s1 * x0) / (s2 - s1), a = x0 - b;
+    return a * std::exp(s1 * t) + b * std::exp(s2 * t);
+}
+
+struct ModeErrors {
+    double normal; // max |numerical - exact| / max |exact| over five slow time constants
+    double shear;
+};
+
+// An equal bonded pair (r = 1 mm, beta = 1) released at rest in its normal mode
+// (stretched) and, separately, in its shear mode (the shear spring pre-loaded): the
+// bond's normal stretch and shear spring force against the exact overdamped modes of
+// the test above (the slow relaxation a quasi-static run is made of),
+//   normal m/2 xi'' = -k_n xi - C_n xi',  shear gamma'' = -(6/m)(k_s gamma + C_s gamma').
+ModeErrors pair_mode_errors(DashpotScheme scheme, double dt) {
+    const double r = 1e-3;
+    const std::vector<Disk> pair{{{0.0, 0.0}, r}, {{2.0 * r, 0.0}, r}};
+    const Cluster c = make_cluster(pair, 1.0, 0.25e-3, scheme);
+    const Bond bond = c.rest.bonds().front();
+    const double m = c.rest.particles().mass[0];
+    const double kn = bond.normal_stiffness, ks = bond.shear_stiffness;
+    const double cn = bond.normal_damping, cs = bond.shear_damping;
+    const auto run = [&](bool shear_mode) {
+        Simulation sim = c.rest;
+        sim.set_time_step(dt);
+        const double xi0 = 1e-7; // m
+        if (shear_mode) {
+            sim.bonds().front().shear_force = ks * xi0;
+        } else {
+            sim.particles().position[0].x -= 0.5 * xi0;
+            sim.particles().position[1].x += 0.5 * xi0;
+        }
+        const double w2 = shear_mode ? 6.0 * ks / m : 2.0 * kn / m;
+        const double g = shear_mode ? 6.0 * cs / m : 2.0 * cn / m;
+        const double slow = 0.5 * (g - std::sqrt(g * g - 4.0 * w2)); // slowest decay rate
+        // Both modes start at rest from xi0 (F_s = k_s gamma).
+        const double x0 = xi0, v0 = 0.0;
+        double worst = 0.0, peak = 0.0;
+        while (sim.time() < 5.0 / slow) {
+            sim.step();
+            const Particles& p = sim.particles();
+            const double numerical = shear_mode
+                                         ? sim.bonds().front().shear_force / ks
+                                         : norm(p.position[1] - p.position[0]) - bond.rest_distance;
+            const double exact = damped_mode(w2, g, x0, v0, sim.time());
+            worst = std::max(worst, std::abs(numerical - exact));
+            peak = std::max(peak, std::abs(exact));
+        }
+        return worst / peak;
+    };
+    return {run(false), run(true)};
+}
+
+} // namespace
+
+TEST(TimeStepSemiImplicit, PairFollowsTheExactDampedModesToFirstOrder) {
+    const SingleThread serial;
+    // Both schemes are first order in dt for the dashpots; the semi-implicit one at its
+    // own (several times larger) automatic step must stay close to the exact modes,
+    // and its error must halve with the step.
+    const double r = 1e-3;
+    const std::vector<Disk> pair{{{0.0, 0.0}, r}, {{2.0 * r, 0.0}, r}};
+    Simulation lagged_probe = make_cluster(pair, 1.0).rest;
+    Simulation semi_probe = make_cluster(pair, 1.0, 0.25e-3, DashpotScheme::semi_implicit).rest;
+    const double lagged_dt = 0.8 * lagged_probe.stable_time_step();
+    const double semi_dt = 0.8 * semi_probe.stable_time_step();
+    const ModeErrors lagged = pair_mode_errors(DashpotScheme::lagged, lagged_dt);
+    const ModeErrors semi = pair_mode_errors(DashpotScheme::semi_implicit, semi_dt);
+    const ModeErrors semi_half = pair_mode_errors(DashpotScheme::semi_implicit, 0.5 * semi_dt);
+    const ModeErrors semi_small = pair_mode_errors(DashpotScheme::semi_implicit, lagged_dt);
+    std::printf("[measured] pair modes, max error / peak (normal, shear): lagged at its dt_auto "
+                "%.2e s: %.3e, %.3e; semi-implicit at its dt_auto %.2e s: %.3e, %.3e; at half "
+                "that: %.3e, %.3e; at the lagged dt_auto: %.3e, %.3e\n",
+                lagged_dt, lagged.normal, lagged.shear, semi_dt, semi.normal, semi.shear,
+                semi_half.normal, semi_half.shear, semi_small.normal, semi_small.shear);
+    // At its own step (2.5 times the lagged one) the worst error over the transient is
+    // 15 % (normal) and 9 % (shear), 6 % and 3 % at half the step (measured); at the
+    // lagged scheme's step it is as accurate as that scheme.
+    EXPECT_LT(semi.normal, 0.2);
+    EXPECT_LT(semi.shear, 0.15);
+    EXPECT_GT(semi.normal / semi_half.normal, 1.8);
+    EXPECT_LT(semi.normal / semi_half.normal, 3.0);
+    EXPECT_GT(semi.shear / semi_half.shear, 1.8);
+    EXPECT_LT(semi.shear / semi_half.shear, 3.0);
+    EXPECT_LT(semi_small.normal, 1.5 * lagged.normal);
+    EXPECT_LT(semi_small.shear, 1.5 * lagged.shear);
 }
