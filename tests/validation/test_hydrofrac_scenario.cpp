@@ -200,11 +200,10 @@ TEST(HydrofracScenario, TinySpecimenFracturesFromTheBoreholeAndReportsConsistent
     ASSERT_TRUE(s["fracture_azimuth_deg"].is_number());
     EXPECT_NEAR(s["fracture_azimuth_deg"].get<double>(), covariance_azimuth(x, y), 1e-4);
     // sigma_x = 10 > sigma_y = 5 MPa: the fracture runs along x. On this coarse specimen
-    // (420 particles, 23 cracks) the grain structure deflects it: measured 161.5 degrees
-    // (18.5 from x) for seed 1, 13.3 for seed 2, 6.2 for seed 3; hence 20 degrees here,
-    // not 15.
+    // (420 particles, about 25 cracks) the grain structure deflects it: measured 10.2
+    // degrees from x for seed 1 (13.3, 6.1 and 0.5 for seeds 2, 3 and 4).
     const double azimuth = s["fracture_azimuth_deg"];
-    EXPECT_LT(std::min(azimuth, 180.0 - azimuth), 20.0) << azimuth;
+    EXPECT_LT(std::min(azimuth, 180.0 - azimuth), 15.0) << azimuth;
     ASSERT_TRUE(first_injection_crack);
     EXPECT_NEAR(initiation, cracks.number(*first_injection_crack, "borehole_pressure_mpa"),
                 1e-5 * initiation);
@@ -401,4 +400,46 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
         EXPECT_GE(entries[k].timestep, entries[k - 1].timestep) << entries[k].file;
     for (const auto& e : entries)
         EXPECT_NO_THROW(hfdem::test::read_vtp(dir / "out" / e.file)) << e.file;
+}
+
+// Issue 5's check of the larger step: the semi-implicit dashpots (the default) at their
+// own automatic step against the plain lagged scheme at its small one, on the tiny case.
+// The tolerances: initiation and breakdown pressures within 1 %, crack counts within 25 %
+// (at least 3), the azimuth within 10 degrees. Measured on this case: see
+// docs/damping-and-time-step.md.
+TEST(HydrofracScenario, SemiImplicitDashpotsGiveThePlainSchemesResults) {
+    const fs::path dir = hfdem::test::scratch_directory("hydrofrac", "dashpot-schemes");
+    const auto run = [&](const std::string& name, const std::string& extra) {
+        fs::create_directories(dir / name);
+        const Outcome outcome = run_case(dir / name, tiny_case + extra, "--quiet --no-plots");
+        EXPECT_EQ(outcome.exit_code, 0) << outcome.output;
+        return nlohmann::json::parse(read(dir / name / "out" / "summary.json"));
+    };
+    const auto semi = run("semi-implicit", "");
+    const auto lagged = run("lagged", "[damping]\nscheme = \"lagged\"\n");
+    const auto number = [](const nlohmann::json& s, const char* key) {
+        return s.at(key).get<double>();
+    };
+    std::printf("[measured] tiny hydrofrac, semi-implicit vs lagged dashpots: dt %.3e vs %.3e "
+                "s (x %.2f), steps %.0f vs %.0f, initiation %.4f vs %.4f MPa, breakdown %.4f vs "
+                "%.4f MPa, cracks %.0f+%.0f vs %.0f+%.0f, azimuth %.1f vs %.1f deg\n",
+                number(semi, "time_step_s"), number(lagged, "time_step_s"),
+                number(semi, "time_step_s") / number(lagged, "time_step_s"), number(semi, "steps"),
+                number(lagged, "steps"), number(semi, "crack_initiation_pressure_mpa"),
+                number(lagged, "crack_initiation_pressure_mpa"),
+                number(semi, "breakdown_pressure_mpa"), number(lagged, "breakdown_pressure_mpa"),
+                number(semi, "cracks_tensile"), number(semi, "cracks_shear"),
+                number(lagged, "cracks_tensile"), number(lagged, "cracks_shear"),
+                number(semi, "fracture_azimuth_deg"), number(lagged, "fracture_azimuth_deg"));
+    EXPECT_GT(number(semi, "time_step_s"), 2.5 * number(lagged, "time_step_s"));
+    for (const char* key : {"crack_initiation_pressure_mpa", "breakdown_pressure_mpa"})
+        EXPECT_NEAR(number(semi, key), number(lagged, key), 0.01 * number(lagged, key)) << key;
+    for (const char* key : {"cracks_tensile", "cracks_shear"})
+        EXPECT_NEAR(number(semi, key), number(lagged, key),
+                    std::max(3.0, 0.25 * number(lagged, key)))
+            << key;
+    const double turn = std::fmod(
+        std::abs(number(semi, "fracture_azimuth_deg") - number(lagged, "fracture_azimuth_deg")),
+        180.0);
+    EXPECT_LT(std::min(turn, 180.0 - turn), 10.0); // axes: 179 and 1 degrees are 2 apart
 }
