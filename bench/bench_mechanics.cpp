@@ -3,6 +3,10 @@
 // 5 MPa on y). Prints one JSON line per thread count:
 //   {"benchmark": "mechanics-B", "particles": N, "threads": T, "steps": S,
 //    "particle_steps_per_s": X, "seconds": [...]}
+// and then, from one more run of S steps with the engine's stage timers on, one line per
+// stage of the step (Simulation::step):
+//   {"benchmark": "stage-bonds-B", "particles": N, "threads": T, "steps": S,
+//    "particle_steps_per_s": N S / stage seconds, "fraction_of_step": F}
 // Usage: bench_mechanics [steps] [repeats]
 #include "io/case_config.hpp"
 #include "model_b_specimen.hpp"
@@ -27,7 +31,9 @@ int main(int argc, char** argv) {
         omp_set_num_threads(threads);
         std::vector<double> seconds;
         std::size_t particles = 0;
-        for (int r = 0; r < repeats; ++r) {
+        StepStageTimes stages;
+        for (int r = 0; r <= repeats; ++r) {
+            const bool timed_stages = r == repeats; // the extra run
             Specimen specimen = build_specimen(config, {true, true, true, true});
             Simulation& sim = *specimen.simulation;
             sim.walls()[WallSide::right].control = WallControl::servo;
@@ -36,10 +42,15 @@ int main(int argc, char** argv) {
             sim.walls()[WallSide::top].target_stress = 5e6;
             particles = sim.particles().size();
             sim.run(200); // warm-up: first neighbour build, walls start to load
+            sim.time_stages(timed_stages);
             const auto start = std::chrono::steady_clock::now();
             sim.run(steps);
-            seconds.push_back(
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            if (timed_stages)
+                stages = sim.stage_times();
+            else
+                seconds.push_back(elapsed);
         }
         std::vector<double> sorted = seconds;
         std::sort(sorted.begin(), sorted.end());
@@ -53,6 +64,22 @@ int main(int argc, char** argv) {
             static_cast<double>(particles) * static_cast<double>(steps) / median;
         line["seconds"] = seconds;
         std::cout << line.dump() << std::endl;
+        double total = 0.0;
+        for (double t : stages.seconds)
+            total += t;
+        for (std::size_t k = 0; k < step_stage_count; ++k) {
+            if (stages.seconds[k] <= 0.0)
+                continue;
+            nlohmann::ordered_json stage;
+            stage["benchmark"] = std::string("stage-") + step_stage_names[k] + "-B";
+            stage["particles"] = particles;
+            stage["threads"] = threads;
+            stage["steps"] = steps;
+            stage["particle_steps_per_s"] =
+                static_cast<double>(particles) * static_cast<double>(steps) / stages.seconds[k];
+            stage["fraction_of_step"] = stages.seconds[k] / total;
+            std::cout << stage.dump() << std::endl;
+        }
     }
     return 0;
 }

@@ -6,6 +6,7 @@
 #include "mechanics/stable_time_step.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <omp.h>
 #include <span>
@@ -115,15 +116,26 @@ void Simulation::run(std::int64_t steps) {
 }
 
 void Simulation::step() {
-    update_neighbours_if_needed();
-    compute_bond_forces();
-    compute_contact_forces();
-    compute_wall_forces();
-    gather_forces();
-    couple_fluid();
-    record_broken_bonds();
-    integrate_particles();
-    move_walls();
+    const auto stage = [this](StepStage which, auto&& run_stage) {
+        if (!stage_timing_) {
+            run_stage();
+            return;
+        }
+        const auto start = std::chrono::steady_clock::now();
+        run_stage();
+        stage_times_.seconds[static_cast<std::size_t>(which)] +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    stage(StepStage::neighbours, [this] { update_neighbours_if_needed(); });
+    stage(StepStage::bonds, [this] { compute_bond_forces(); });
+    stage(StepStage::contacts, [this] { compute_contact_forces(); });
+    stage(StepStage::wall_forces, [this] { compute_wall_forces(); });
+    stage(StepStage::gather, [this] { gather_forces(); });
+    stage(StepStage::fluid, [this] { couple_fluid(); });
+    stage(StepStage::breakage, [this] { record_broken_bonds(); });
+    stage(StepStage::integration, [this] { integrate_particles(); });
+    stage(StepStage::wall_motion, [this] { move_walls(); });
+    stage_times_.steps += stage_timing_ ? 1 : 0;
     time_ += dt_;
     ++step_;
 }

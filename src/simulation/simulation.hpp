@@ -31,6 +31,29 @@ struct MechanicsParameters {
     std::int64_t parallel_min_items = 1024;
 };
 
+// The stages of one step, in their order (Simulation::step), for the optional timers.
+enum class StepStage {
+    neighbours,  // Verlet-skin check and, when due, the neighbour and contact rebuild
+    bonds,       // bond forces and the strength test (E5-E10)
+    contacts,    // unbonded contact forces (section 4)
+    wall_forces, // wall contacts
+    gather,      // per-particle sums of the pair forces
+    fluid,       // the fluid stage (apertures, pressure solve, E19/E20 forces)
+    breakage,    // the crack catalogue of this step's broken bonds
+    integration, // leapfrog update and the drift check
+    wall_motion, // servo walls
+};
+inline constexpr std::size_t step_stage_count = 9;
+inline constexpr const char* step_stage_names[step_stage_count] = {
+    "neighbours", "bonds",    "contacts",    "wall-forces", "gather",
+    "fluid",      "breakage", "integration", "wall-motion"};
+
+// Wall-clock seconds spent in each stage since timing was switched on.
+struct StepStageTimes {
+    double seconds[step_stage_count] = {};
+    std::int64_t steps = 0;
+};
+
 // The engine: owns the mechanical state and runs the named stages of a time step.
 class Simulation {
   public:
@@ -52,6 +75,13 @@ class Simulation {
 
     void step();
     void run(std::int64_t steps);
+    // Per-stage wall-clock timers (benchmarks): off by default; switching them on
+    // resets them. They only read the clock around each stage.
+    void time_stages(bool on) {
+        stage_timing_ = on;
+        stage_times_ = {};
+    }
+    const StepStageTimes& stage_times() const { return stage_times_; }
 
     // Switches the fluid on (spec sections 8-9): from the next step on, every step
     // runs the fluid stage between the force evaluation and the integration. The
@@ -158,6 +188,9 @@ class Simulation {
     std::vector<double> translation_gain_;
     std::vector<double> rotation_gain_;
     bool integration_gains_stale_ = true;
+
+    bool stage_timing_ = false;
+    StepStageTimes stage_times_;
 
     double dt_ = 0.0;
     double stable_time_step_estimate_ = 0.0;
