@@ -12,6 +12,7 @@ struct Incidence {
     std::vector<std::int32_t> offsets; // size particles + 1
     // entry = 2 * interaction + side, side 0 when the particle is i, 1 when it is j
     std::vector<std::int32_t> entries;
+    std::vector<std::int32_t> cursor; // scratch of build(), kept for its storage
 
     // Builds the table for pairs (first[k], second[k]); reuses the storage.
     template <class PairRange> void build(std::size_t particle_count, const PairRange& pairs);
@@ -27,7 +28,7 @@ void Incidence::build(std::size_t particle_count, const PairRange& pairs) {
     for (std::size_t k = 0; k < particle_count; ++k)
         offsets[k + 1] += offsets[k];
     entries.resize(static_cast<std::size_t>(offsets[particle_count]));
-    std::vector<std::int32_t> cursor(offsets.begin(), offsets.end() - 1);
+    cursor.assign(offsets.begin(), offsets.end() - 1);
     std::int32_t index = 0;
     for (const auto& p : pairs) {
         entries[static_cast<std::size_t>(cursor[p.i]++)] = 2 * index;

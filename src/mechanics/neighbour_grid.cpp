@@ -38,13 +38,11 @@ void NeighbourGrid::find_pairs(const std::vector<Vec2>& position, const std::vec
     for (std::size_t c = 0; c < cells; ++c)
         cell_start_[c + 1] += cell_start_[c];
     cell_particles_.resize(n);
-    {
-        std::vector<std::int32_t> cursor(cell_start_.begin(), cell_start_.end() - 1);
-        for (std::size_t k = 0; k < n; ++k)
-            cell_particles_[static_cast<std::size_t>(cursor[particle_cell_[k]]++)] =
-                static_cast<std::int32_t>(k);
-    }
-    std::vector<std::int32_t> partners;
+    cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+        cell_particles_[static_cast<std::size_t>(cursor_[particle_cell_[k]]++)] =
+            static_cast<std::int32_t>(k);
+    std::vector<std::int32_t>& partners = partners_;
     for (std::size_t k = 0; k < n; ++k) {
         const std::int32_t cx = particle_cell_[k] % nx;
         const std::int32_t cy = particle_cell_[k] / nx;

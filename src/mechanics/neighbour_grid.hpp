@@ -20,6 +20,9 @@ class NeighbourGrid {
     std::vector<std::int32_t> cell_start_;
     std::vector<std::int32_t> cell_particles_;
     std::vector<std::int32_t> particle_cell_;
+    // Scratch of find_pairs, kept so that a rebuild reuses its storage.
+    std::vector<std::int32_t> cursor_;
+    std::vector<std::int32_t> partners_;
 };
 
 // The O(N^2) oracle for the grid (tests).

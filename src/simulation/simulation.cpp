@@ -200,8 +200,9 @@ void Simulation::rebuild_neighbours() {
                      candidate_pairs_);
 
     // New contact list, sorted by (i, j); carry the history of pairs already listed.
-    Contacts previous;
+    Contacts& previous = previous_contacts_; // storage reused from rebuild to rebuild
     previous.swap(contacts_);
+    contacts_.clear();
     contacts_.reserve(candidate_pairs_.size());
     std::size_t old = 0;
     for (auto [i, j] : candidate_pairs_) {
@@ -236,8 +237,9 @@ void Simulation::rebuild_neighbours() {
     contact_forces_.resize(contacts_.size());
 
     // Wall candidates, sorted by (particle, side), history carried the same way.
-    WallContacts previous_walls;
+    WallContacts& previous_walls = previous_wall_contacts_;
     previous_walls.swap(wall_contacts_);
+    wall_contacts_.clear();
     std::size_t old_wall = 0;
     for (std::size_t p = 0; p < n; ++p) {
         for (WallSide side : all_wall_sides) {

@@ -164,6 +164,9 @@ class Simulation {
     Bonds bonds_;
     Contacts contacts_;
     WallContacts wall_contacts_;
+    // The lists of the last rebuild, merged into the new ones (storage kept).
+    Contacts previous_contacts_;
+    WallContacts previous_wall_contacts_;
     CrackCatalogue cracks_;
     FluidCoupling fluid_;
 
