@@ -1,7 +1,8 @@
 #pragma once
 
-// A tiny UCS case (12 x 24 mm, r 0.5-1.0 mm, mass-scaled) that runs in a second or two:
-// for tests of the command line and of the run's guards, not of the physics.
+// Tiny cases that run in a second or two. The UCS case (12 x 24 mm, r 0.5-1.0 mm,
+// mass-scaled) is for tests of the command line and of the run's guards, not of the
+// physics.
 
 #include <string>
 
@@ -21,5 +22,32 @@ strain_rate_per_s = 3.0
 [output]
 interval_steps = 100
 )";
+
+// The specimen of the tiny hydrofrac cases: size x size mm, r 0.5-1.0 mm, a 6 mm
+// borehole, the model B rock, masses scaled by 100 (the top-level keys, [specimen],
+// [rock] and [time]); each test appends its own [output], [fluid], [confinement] and
+// [injection] tables.
+inline std::string tiny_hydrofrac_specimen(double size_mm, int seed) {
+    const std::string size = std::to_string(size_mm);
+    return R"(scenario = "hydrofrac"
+title = "tiny hydrofrac"
+[specimen]
+outline = "rectangle"
+width_mm = )" +
+           size + "\nheight_mm = " + size + R"(
+borehole_diameter_mm = 6.0
+radius_min_mm = 0.5
+radius_max_mm = 1.0
+seed = )" + std::to_string(seed) +
+           R"(
+[rock]
+young_modulus_gpa = 84
+stiffness_ratio = 0.7
+tensile_strength_mpa = 21
+shear_strength_mpa = 249
+[time]
+density_scaling = 100.0
+)";
+}
 
 } // namespace hfdem::test

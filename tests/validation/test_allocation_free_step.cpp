@@ -5,6 +5,7 @@
 // the steady state and must reuse their buffers. (Appending to the crack catalogue is
 // not: it grows with the run, amortised.)
 
+#include "../support/tiny_cases.hpp"
 #include "io/case_config.hpp"
 #include "scenarios/specimen_setup.hpp"
 #include "simulation/simulation.hpp"
@@ -53,23 +54,7 @@ using namespace hfdem;
 
 // 30 x 30 mm, r 0.5-1.0 mm, a 6 mm borehole, model B (the tiny hydrofrac case), with a
 // Verlet skin of 1 um so that the confinement's few micrometres rebuild the lists.
-const char* const tiny_case = R"(scenario = "hydrofrac"
-[specimen]
-outline = "rectangle"
-width_mm = 30.0
-height_mm = 30.0
-borehole_diameter_mm = 6.0
-radius_min_mm = 0.5
-radius_max_mm = 1.0
-seed = 1
-[rock]
-young_modulus_gpa = 84
-stiffness_ratio = 0.7
-tensile_strength_mpa = 21
-shear_strength_mpa = 249
-[time]
-density_scaling = 100.0
-[fluid]
+const std::string tiny_case = hfdem::test::tiny_hydrofrac_specimen(30.0, 1) + R"([fluid]
 zero_load_aperture_m = 5.775e-7
 viscosity_pa_s = 1.0e-4
 separation_limit_fraction = 0.002

@@ -5,6 +5,7 @@
 
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/tiny_cases.hpp"
 #include "io/case_config.hpp"
 #include "scenarios/case_batch.hpp"
 
@@ -48,24 +49,7 @@ std::vector<std::string> lines(const std::string& text) {
 // mass-scaled, R = 2e4 MPa/s and 1 ms of injection: seconds per case. For the batch
 // machinery, not for the physics.
 std::string tiny_hydrofrac(int seed) {
-    return R"(scenario = "hydrofrac"
-[specimen]
-outline = "rectangle"
-width_mm = 24.0
-height_mm = 24.0
-borehole_diameter_mm = 6.0
-radius_min_mm = 0.5
-radius_max_mm = 1.0
-seed = )" + std::to_string(seed) +
-           R"(
-[rock]
-young_modulus_gpa = 84
-stiffness_ratio = 0.7
-tensile_strength_mpa = 21
-shear_strength_mpa = 249
-[time]
-density_scaling = 100.0
-[output]
+    return hfdem::test::tiny_hydrofrac_specimen(24.0, seed) + R"([output]
 interval_steps = 200
 [fluid]
 zero_load_aperture_m = 5.775e-7

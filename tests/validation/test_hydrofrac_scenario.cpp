@@ -6,6 +6,7 @@
 
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/tiny_cases.hpp"
 #include "../support/vtk_reader.hpp"
 
 #include <algorithm>
@@ -29,24 +30,7 @@ namespace {
 // 30 x 30 mm, r 0.5-1.0 mm, a 6 mm borehole, model B, 10/5 MPa, the low-viscosity fluid,
 // drained sides. The masses are scaled by 100 and R is raised to 2e4 MPa/s (20 times the
 // default) so that the test runs in seconds.
-const std::string tiny_case = R"(scenario = "hydrofrac"
-title = "tiny hydrofrac"
-[specimen]
-outline = "rectangle"
-width_mm = 30.0
-height_mm = 30.0
-borehole_diameter_mm = 6.0
-radius_min_mm = 0.5
-radius_max_mm = 1.0
-seed = 1
-[rock]
-young_modulus_gpa = 84
-stiffness_ratio = 0.7
-tensile_strength_mpa = 21
-shear_strength_mpa = 249
-[time]
-density_scaling = 100.0
-[output]
+const std::string tiny_case = hfdem::test::tiny_hydrofrac_specimen(30.0, 1) + R"([output]
 interval_steps = 200
 [fluid]
 zero_load_aperture_m = 5.775e-7

@@ -124,6 +124,41 @@ TEST(MechanicsValidation, IsolatedClusterConservesMomentum) {
     }
 }
 
+namespace {
+
+// A damped 30-disk cluster (random velocities, rigid motion removed) over 20000 steps at
+// half its automatic step: the energy at the end over E0, how many 200-step windows it
+// rose over by more than 1e-9 E0, and whether it ever exceeded E0.
+struct DampedDecay {
+    double energy_ratio = 0.0;
+    int rises = 0;
+    bool exceeded_start = false;
+    double time_step = 0.0;
+};
+
+DampedDecay damped_decay(DashpotScheme scheme) {
+    Simulation sim = model_a_cluster(30, 1.0, 31, scheme);
+    randomize_velocities(sim.particles(), 1e-3, 32);
+    remove_rigid_motion(sim.particles());
+    sim.set_time_step(0.5 * sim.stable_time_step());
+    const double e0 = step_and_energy(sim);
+    double window_start = e0, energy = e0;
+    DampedDecay out;
+    for (int step = 1; step <= 20000; ++step) {
+        energy = step_and_energy(sim);
+        out.exceeded_start = out.exceeded_start || energy > e0 * (1.0 + 1e-12);
+        if (step % 200 == 0) {
+            out.rises += energy > window_start + 1e-9 * e0;
+            window_start = energy;
+        }
+    }
+    out.energy_ratio = energy / e0;
+    out.time_step = sim.time_step();
+    return out;
+}
+
+} // namespace
+
 TEST(MechanicsValidation, EnergyConservedWithoutDampingAndDecaysWithIt) {
     const SingleThread serial;
     // 30 bonded disks, small random velocities (1e-3 m/s, strains ~1e-7), dt = 0.5 x the
@@ -150,28 +185,13 @@ TEST(MechanicsValidation, EnergyConservedWithoutDampingAndDecaysWithIt) {
                     worst / e0);
         EXPECT_LE(worst, 1e-6 * e0);
     }
-    {
-        Simulation sim = model_a_cluster(30, 1.0, 31, DashpotScheme::lagged);
-        randomize_velocities(sim.particles(), 1e-3, 32);
-        remove_rigid_motion(sim.particles());
-        sim.set_time_step(0.5 * sim.stable_time_step());
-        const double e0 = step_and_energy(sim);
-        double window_start = e0, energy = e0;
-        int rises = 0;
-        for (int step = 1; step <= 20000; ++step) {
-            energy = step_and_energy(sim);
-            ASSERT_LE(energy, e0 * (1.0 + 1e-12)) << step;
-            if (step % 200 == 0) {
-                rises += energy > window_start + 1e-9 * e0;
-                window_start = energy;
-            }
-        }
-        std::printf("[measured] damped 30-disk cluster: E / E0 = %.2e after 20000 steps, "
-                    "%d of 100 windows rose\n",
-                    energy / e0, rises);
-        EXPECT_EQ(rises, 0);
-        EXPECT_LT(energy, 1e-4 * e0);
-    }
+    const DampedDecay damped = damped_decay(DashpotScheme::lagged);
+    std::printf("[measured] damped 30-disk cluster: E / E0 = %.2e after 20000 steps, "
+                "%d of 100 windows rose\n",
+                damped.energy_ratio, damped.rises);
+    EXPECT_FALSE(damped.exceeded_start);
+    EXPECT_EQ(damped.rises, 0);
+    EXPECT_LT(damped.energy_ratio, 1e-4);
 }
 
 TEST(MechanicsValidation, SemiImplicitDashpotsNeverAddEnergy) {
@@ -180,26 +200,13 @@ TEST(MechanicsValidation, SemiImplicitDashpotsNeverAddEnergy) {
     // the physical energy never rises above its start nor over a window, and decays to
     // the plateau of the self-stress the first step locks in (see above; it scales as
     // dt^2, and the step is several times larger: 1.0e-3 E0 measured).
-    Simulation sim = model_a_cluster(30, 1.0, 31);
-    randomize_velocities(sim.particles(), 1e-3, 32);
-    remove_rigid_motion(sim.particles());
-    sim.set_time_step(0.5 * sim.stable_time_step());
-    const double e0 = step_and_energy(sim);
-    double window_start = e0, energy = e0;
-    int rises = 0;
-    for (int step = 1; step <= 20000; ++step) {
-        energy = step_and_energy(sim);
-        ASSERT_LE(energy, e0 * (1.0 + 1e-12)) << step;
-        if (step % 200 == 0) {
-            rises += energy > window_start + 1e-9 * e0;
-            window_start = energy;
-        }
-    }
+    const DampedDecay damped = damped_decay(DashpotScheme::semi_implicit);
     std::printf("[measured] damped 30-disk cluster, semi-implicit dashpots at dt %.3e s: "
                 "E / E0 = %.2e after 20000 steps, %d of 100 windows rose\n",
-                sim.time_step(), energy / e0, rises);
-    EXPECT_EQ(rises, 0);
-    EXPECT_LT(energy, 1e-2 * e0);
+                damped.time_step, damped.energy_ratio, damped.rises);
+    EXPECT_FALSE(damped.exceeded_start);
+    EXPECT_EQ(damped.rises, 0);
+    EXPECT_LT(damped.energy_ratio, 1e-2);
 }
 
 TEST(MechanicsValidation, OneAndTwoThreadsBitIdentical) {
