@@ -12,11 +12,11 @@ const char* failure_criterion_name(FailureCriterion criterion) {
     return criterion == FailureCriterion::tension ? "tension" : "shear";
 }
 
-std::optional<FailureCriterion> failure_criterion(double sigma, double tau,
-                                                  const BondStrength& strength) {
-    if (sigma < 0.0 && -sigma >= strength.tensile) // E9
+std::optional<FailureCriterion> failure_criterion(double normal_force, double shear_force,
+                                                  double area, const BondStrength& strength) {
+    if (normal_force < 0.0 && -normal_force >= strength.tensile * area) // E9
         return FailureCriterion::tension;
-    if (std::abs(tau) >= strength.shear) // E10
+    if (std::abs(shear_force) >= strength.shear * area) // E10
         return FailureCriterion::shear;
     return std::nullopt;
 }

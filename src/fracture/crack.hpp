@@ -40,10 +40,14 @@ struct BondStrength {
     double shear;   // tau_c
 };
 
-// E9 / E10: which criterion fires for the stresses (sigma, tau), if any. Tension is
-// tested first; compression never breaks a bond.
-std::optional<FailureCriterion> failure_criterion(double sigma, double tau,
-                                                  const BondStrength& strength);
+// E9 / E10: which criterion fires for a bond whose springs carry the normal force F_n
+// (compression positive) and the shear force F_s over the cross-section `area`, if
+// any. Tension is tested first; compression never breaks a bond. The stresses
+// sigma = F_n / A and tau = F_s / A are compared as -F_n >= sigma_c A and
+// |F_s| >= tau_c A: the step loop tests every bond, and a multiplication costs a
+// fraction of a division.
+std::optional<FailureCriterion> failure_criterion(double normal_force, double shear_force,
+                                                  double area, const BondStrength& strength);
 
 // E11: the crack's mode from the stress state at failure.
 CrackMode classify_crack(double sigma, double tau);

@@ -33,8 +33,11 @@ struct BondStress {
     double normal; // sigma, compression positive
     double shear;  // tau
 };
+inline double bond_area(const Bond& bond, double thickness) {
+    return bond.width * thickness; // E3
+}
 inline BondStress bond_stress(const Bond& bond, double thickness) {
-    const double area = bond.width * thickness;
+    const double area = bond_area(bond, thickness);
     return {bond.normal_force / area, bond.shear_force / area};
 }
 

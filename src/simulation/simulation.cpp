@@ -350,8 +350,8 @@ void Simulation::compute_bond_forces() {
                 continue;
             }
             out = evaluate_bond(bond, kin, dt_);
-            const BondStress stress = bond_stress(bond, t);
-            if (failure_criterion(stress.normal, stress.shear, strength)) {
+            if (failure_criterion(bond.normal_force, bond.shear_force, bond_area(bond, t),
+                                  strength)) {
                 // Broken at this evaluation: no force this step, the record keeps the
                 // spring forces at failure for the crack catalogue.
                 bond.intact = false;
@@ -424,13 +424,8 @@ void Simulation::gather_forces() {
                  q < table.offsets[static_cast<std::size_t>(p) + 1]; ++q) {
                 const std::int32_t entry = table.entries[static_cast<std::size_t>(q)];
                 const PairForce& f = forces[static_cast<std::size_t>(entry >> 1)];
-                if (entry & 1) {
-                    force += f.force_on_j;
-                    moment += f.moment_j;
-                } else {
-                    force -= f.force_on_j;
-                    moment += f.moment_i;
-                }
+                force += f.force_on(entry & 1);
+                moment += f.moment_on(entry & 1);
             }
         };
         add(bond_incidence_, bond_forces_);
@@ -514,7 +509,7 @@ void Simulation::record_broken_bonds() {
             crack.orientation = angle;
             crack.length = bond.width;
             crack.criterion = *failure_criterion(
-                stress.normal, stress.shear,
+                bond.normal_force, bond.shear_force, bond_area(bond, t),
                 {parameters_.rock.tensile_strength, parameters_.rock.shear_strength});
             crack.mode = classify_crack(stress.normal, stress.shear);
             crack.normal_stress = stress.normal;

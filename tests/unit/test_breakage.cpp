@@ -54,16 +54,25 @@ Simulation stretched_pair(double stretch, double beta = 0.0, Vec2 origin = {2e-3
 
 TEST(Breakage, CriterionBoundariesE9E10) {
     const BondStrength strength{sigma_c, tau_c};
+    // On a unit cross-section the forces are the stresses, and the boundaries are exact.
     const double below = std::nextafter(sigma_c, 0.0);
-    EXPECT_EQ(failure_criterion(-sigma_c, 0.0, strength), FailureCriterion::tension);
-    EXPECT_FALSE(failure_criterion(-below, 0.0, strength).has_value());
-    EXPECT_EQ(failure_criterion(0.0, tau_c, strength), FailureCriterion::shear);
-    EXPECT_EQ(failure_criterion(0.0, -tau_c, strength), FailureCriterion::shear);
-    EXPECT_FALSE(failure_criterion(0.0, std::nextafter(tau_c, 0.0), strength).has_value());
+    EXPECT_EQ(failure_criterion(-sigma_c, 0.0, 1.0, strength), FailureCriterion::tension);
+    EXPECT_FALSE(failure_criterion(-below, 0.0, 1.0, strength).has_value());
+    EXPECT_EQ(failure_criterion(0.0, tau_c, 1.0, strength), FailureCriterion::shear);
+    EXPECT_EQ(failure_criterion(0.0, -tau_c, 1.0, strength), FailureCriterion::shear);
+    EXPECT_FALSE(failure_criterion(0.0, std::nextafter(tau_c, 0.0), 1.0, strength).has_value());
     // Compression never breaks.
-    EXPECT_FALSE(failure_criterion(1e3 * sigma_c, 0.0, strength).has_value());
+    EXPECT_FALSE(failure_criterion(1e3 * sigma_c, 0.0, 1.0, strength).has_value());
     // Both exceeded: tension is tested first.
-    EXPECT_EQ(failure_criterion(-sigma_c, tau_c, strength), FailureCriterion::tension);
+    EXPECT_EQ(failure_criterion(-sigma_c, tau_c, 1.0, strength), FailureCriterion::tension);
+    // The forces scale with the cross-section: a bond of area A breaks at sigma_c A.
+    const double section = 0.7e-3 * thickness;
+    EXPECT_EQ(failure_criterion(-1.001 * sigma_c * section, 0.0, section, strength),
+              FailureCriterion::tension);
+    EXPECT_FALSE(failure_criterion(-0.999 * sigma_c * section, 0.0, section, strength).has_value());
+    EXPECT_EQ(failure_criterion(0.0, 1.001 * tau_c * section, section, strength),
+              FailureCriterion::shear);
+    EXPECT_FALSE(failure_criterion(0.0, -0.999 * tau_c * section, section, strength).has_value());
 }
 
 TEST(Breakage, ModeBoundariesE11) {
