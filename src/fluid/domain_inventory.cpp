@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -9,6 +10,13 @@
 namespace hfdem {
 
 namespace {
+
+// The update runs in fixed blocks of domains: each block sums its counters in domain
+// order and the blocks are added in order, so the counters are the same on any number
+// of threads. Below min_parallel_domains it runs on one thread (a parallel region
+// costs more than the work).
+constexpr std::size_t update_block_domains = 2048;
+constexpr std::size_t min_parallel_domains = 4096;
 
 void check_volume(double v, std::size_t d) {
     if (!(v > 0.0) || !std::isfinite(v)) {
@@ -64,30 +72,59 @@ void DomainInventory::update_apparent_volumes(std::span<const double> apparent) 
     if (apparent.size() != size()) {
         throw std::invalid_argument("update_apparent_volumes: wrong number of domains");
     }
-    for (std::size_t d = 0; d < size(); ++d) {
-        check_volume(apparent[d], d);
-        const double pore_old = pore_volume(d);
-        const bool was_saturated = fluid_volume[d] >= pore_old;
-        apparent_volume[d] = apparent[d];
-        double pore = pore_volume(d);
-        if (pore < floor_volume[d]) { // the floor [choice]: V_s := V_r - eps phi V_r0
-            solid_volume[d] = apparent_volume[d] - floor_volume[d];
-            const double floored = pore_volume(d);
-            counters.floor_capacity += floored - pore;
-            pore = floored;
-            ++counters.floor_hits;
-            if (hit_floor[d] == 0) {
-                hit_floor[d] = 1;
-                ++counters.floor_domains;
+    const std::size_t n = size();
+    const std::size_t blocks = (n + update_block_domains - 1) / update_block_domains;
+    block_counters.resize(blocks); // allocates only when the network outgrows it
+    std::size_t first_bad = n;
+    const auto block_count = static_cast<std::int64_t>(blocks);
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (n >= min_parallel_domains)
+    for (std::int64_t b = 0; b < block_count; ++b) {
+        const std::size_t begin = static_cast<std::size_t>(b) * update_block_domains;
+        const std::size_t end = std::min(n, begin + update_block_domains);
+        InventoryCounters block{};
+        for (std::size_t d = begin; d < end; ++d) {
+            if (!(apparent[d] > 0.0) || !std::isfinite(apparent[d])) {
+                first_bad = std::min(first_bad, d); // thrown below, outside the threads
+                continue;
             }
+            update_apparent_volume(d, apparent[d], block);
         }
-        counters.capacity_change += pore - pore_old;
-        if (!was_saturated && fluid_volume[d] >= pore) {
-            ++counters.saturated_without_inflow;
-            saturated_dry[d] = 1;
-        }
-        pressure[d] = inventory_pressure(fluid_volume[d], pore, apparent_volume[d], bulk_modulus);
+        block_counters[static_cast<std::size_t>(b)] = block;
     }
+    if (first_bad < n)
+        check_volume(apparent[first_bad], first_bad);
+    for (const InventoryCounters& block : block_counters) { // in block order
+        counters.floor_hits += block.floor_hits;
+        counters.floor_domains += block.floor_domains;
+        counters.saturated_without_inflow += block.saturated_without_inflow;
+        counters.capacity_change += block.capacity_change;
+        counters.floor_capacity += block.floor_capacity;
+    }
+}
+
+void DomainInventory::update_apparent_volume(std::size_t d, double apparent,
+                                             InventoryCounters& block) {
+    const double pore_old = pore_volume(d);
+    const bool was_saturated = fluid_volume[d] >= pore_old;
+    apparent_volume[d] = apparent;
+    double pore = pore_volume(d);
+    if (pore < floor_volume[d]) { // the floor [choice]: V_s := V_r - eps phi V_r0
+        solid_volume[d] = apparent_volume[d] - floor_volume[d];
+        const double floored = pore_volume(d);
+        block.floor_capacity += floored - pore;
+        pore = floored;
+        ++block.floor_hits;
+        if (hit_floor[d] == 0) {
+            hit_floor[d] = 1;
+            ++block.floor_domains;
+        }
+    }
+    block.capacity_change += pore - pore_old;
+    if (!was_saturated && fluid_volume[d] >= pore) {
+        ++block.saturated_without_inflow;
+        saturated_dry[d] = 1;
+    }
+    pressure[d] = inventory_pressure(fluid_volume[d], pore, apparent_volume[d], bulk_modulus);
 }
 
 void DomainInventory::fill_to_pressure(int d, double p) {

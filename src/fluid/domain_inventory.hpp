@@ -49,6 +49,7 @@ struct DomainInventory {
     std::vector<std::uint8_t> saturated_dry; // 1 once it saturated without inflow
     double bulk_modulus = 2.0e9;             // K_f, Pa
     InventoryCounters counters;
+    std::vector<InventoryCounters> block_counters; // scratch of update_apparent_volumes
 
     std::size_t size() const { return fluid_volume.size(); }
 
@@ -64,7 +65,9 @@ struct DomainInventory {
     void make_open_cavity(int d, double solid, const InventoryParameters& params);
 
     // Sets the apparent volumes of this step (from the current particle positions),
-    // applies the floor and refreshes the pressures. Allocation-free.
+    // applies the floor and refreshes the pressures. Allocation-free in steady state;
+    // parallel over fixed blocks of domains, with the same results on any number of
+    // threads. Throws SimulationError on a non-positive or non-finite volume.
     void update_apparent_volumes(std::span<const double> apparent);
 
     // Sets V_f so that domain d is saturated at pressure p >= 0 (tests, a saturated start).
@@ -77,6 +80,10 @@ struct DomainInventory {
     bool saturated(std::size_t d) const { return fluid_volume[d] >= pore_volume(d); }
     double saturation(std::size_t d) const;
     double stored_volume() const; // sum of V_f (compensated)
+
+  private:
+    // One domain's share of update_apparent_volumes, its events counted in `block`.
+    void update_apparent_volume(std::size_t d, double apparent, InventoryCounters& block);
 };
 
 // P from one domain's inventory (E17 with the saturation switch of E18).

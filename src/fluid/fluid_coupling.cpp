@@ -249,15 +249,22 @@ void FluidCoupling::set_solver_topology(std::span<const double> radius) {
 void FluidCoupling::update_apparent_volumes(std::span<const Vec2> position) {
     network_.update_areas(position);
     const auto domains = network_.domains();
-    for (std::size_t d = 0; d < domains.size(); ++d) {
-        const double v = domains[d].area * thickness_;
+    const auto count = static_cast<std::int64_t>(domains.size());
+    std::int64_t first_bad = count;
+#pragma omp parallel for schedule(static)                                                          \
+    reduction(min                                                                                  \
+              : first_bad) if (count >= parameters_.parallel_min_items)
+    for (std::int64_t d = 0; d < count; ++d) {
+        const double v = domains[static_cast<std::size_t>(d)].area * thickness_;
         if (!(v > 0.0))
-            throw SimulationError(
-                fmt::format("fluid: domain {} has a non-positive area {:.6g} m^2 (particles "
-                            "crossed a channel: the mechanics went unstable)",
-                            d, domains[d].area));
-        domain_volume_scratch_[d] = v;
+            first_bad = std::min(first_bad, d); // thrown below, outside the threads
+        domain_volume_scratch_[static_cast<std::size_t>(d)] = v;
     }
+    if (first_bad < count)
+        throw SimulationError(
+            fmt::format("fluid: domain {} has a non-positive area {:.6g} m^2 (particles "
+                        "crossed a channel: the mechanics went unstable)",
+                        first_bad, domains[static_cast<std::size_t>(first_bad)].area));
     inventory_.update_apparent_volumes(domain_volume_scratch_);
 }
 

@@ -60,7 +60,8 @@ static_assert(field_count<SimulationState>() == 18,
               "SimulationState changed: update the checkpoint codec and version");
 static_assert(field_count<FluidState>() == 12,
               "FluidState changed: update the checkpoint codec and version");
-static_assert(field_count<DomainInventory>() == 10,
+// DomainInventory's 11th field, block_counters, is scratch: not saved.
+static_assert(field_count<DomainInventory>() == 11,
               "DomainInventory changed: update the checkpoint codec and version");
 static_assert(field_count<InventoryCounters>() == 5 && sizeof(InventoryCounters) == 40,
               "InventoryCounters changed: update the checkpoint codec and version");

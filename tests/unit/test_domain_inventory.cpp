@@ -4,8 +4,12 @@
 #include "core/error.hpp"
 #include "fluid/domain_inventory.hpp"
 
+#include <bit>
+#include <cstdint>
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 using namespace hfdem;
@@ -167,4 +171,59 @@ TEST(DomainInventory, RejectsBadVolumesAndParameters) {
     EXPECT_THROW(inv.update_apparent_volumes(std::vector<double>{-1e-7}), SimulationError);
     EXPECT_THROW(inv.update_apparent_volumes(std::vector<double>{1e-6, 1e-6}),
                  std::invalid_argument);
+}
+
+// The update over many domains (above the one-thread threshold, several blocks): the
+// same counters and states, bit for bit, on one and on two threads, and the counters
+// are the sums of what each domain did. A bad volume deep in the list is reported
+// after the parallel pass, by its index.
+TEST(DomainInventory, ManyDomainsGiveTheSameCountersOnAnyThreadCount) {
+    constexpr std::size_t n = 10'000;
+    std::vector<double> vr(n), squeezed(n);
+    for (std::size_t d = 0; d < n; ++d) {
+        vr[d] = vr0 * (1.0 + 1e-3 * static_cast<double>(d % 97));
+        // Every 7th domain shrinks past its floor, the others shrink or grow a little.
+        const double pore0 = phi * vr[d];
+        squeezed[d] = d % 7 == 0 ? vr[d] - pore0 : vr[d] * (1.0 + 1e-6 * (double(d % 13) - 6.0));
+    }
+    const auto run = [&](int threads) {
+        DomainInventory inv;
+        inv.initialise(vr, params(), kf);
+        const int saved = omp_get_max_threads();
+        omp_set_num_threads(threads);
+        inv.update_apparent_volumes(squeezed);
+        inv.update_apparent_volumes(vr);
+        omp_set_num_threads(saved);
+        return inv;
+    };
+    const DomainInventory one = run(1), two = run(2);
+    const std::int64_t squeezed_count = (n + 6) / 7;
+    EXPECT_EQ(one.counters.floor_hits, squeezed_count);
+    EXPECT_EQ(one.counters.floor_domains, squeezed_count);
+    EXPECT_EQ(two.counters.floor_hits, one.counters.floor_hits);
+    EXPECT_EQ(two.counters.floor_domains, one.counters.floor_domains);
+    EXPECT_EQ(two.counters.saturated_without_inflow, one.counters.saturated_without_inflow);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(two.counters.capacity_change),
+              std::bit_cast<std::uint64_t>(one.counters.capacity_change));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(two.counters.floor_capacity),
+              std::bit_cast<std::uint64_t>(one.counters.floor_capacity));
+    // Each squeezed domain lost (1 - eps) phi V_r0 of capacity to the floor's reset.
+    double expected_floor_capacity = 0.0;
+    for (std::size_t d = 0; d < n; d += 7)
+        expected_floor_capacity += 0.1 * phi * vr[d];
+    EXPECT_NEAR(one.counters.floor_capacity, expected_floor_capacity,
+                1e-9 * expected_floor_capacity);
+    EXPECT_EQ(two.solid_volume, one.solid_volume);
+    EXPECT_EQ(two.pressure, one.pressure);
+
+    DomainInventory inv;
+    inv.initialise(vr, params(), kf);
+    std::vector<double> bad = vr;
+    bad[8'765] = 0.0;
+    try {
+        inv.update_apparent_volumes(bad);
+        ADD_FAILURE() << "no error for a zero volume";
+    } catch (const SimulationError& e) {
+        EXPECT_NE(std::string(e.what()).find("8765"), std::string::npos) << e.what();
+    }
 }
