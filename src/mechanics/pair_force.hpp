@@ -2,9 +2,6 @@
 
 #include "core/vec2.hpp"
 
-#include <bit>
-#include <cstdint>
-
 namespace hfdem {
 
 // What one interaction (bond, contact) does to its two particles in one step.
@@ -13,18 +10,6 @@ struct PairForce {
     Vec2 force_on_j;
     double moment_i = 0.0;
     double moment_j = 0.0;
-
-    // The force and moment on one end, side 0 (i) or 1 (j), without a branch: the
-    // side of an incidence entry follows no pattern a branch predictor learns. Both
-    // are exact: (-1) f is -f, and the moment is the bits of moment_i or moment_j.
-    Vec2 force_on(std::int32_t side) const {
-        return static_cast<double>(2 * side - 1) * force_on_j;
-    }
-    double moment_on(std::int32_t side) const {
-        const std::uint64_t take_j = -static_cast<std::uint64_t>(side);
-        return std::bit_cast<double>((std::bit_cast<std::uint64_t>(moment_i) & ~take_j) |
-                                     (std::bit_cast<std::uint64_t>(moment_j) & take_j));
-    }
 };
 
 // Relative motion of particle j with respect to particle i (spec section 1).

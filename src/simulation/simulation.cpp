@@ -330,26 +330,34 @@ void Simulation::compute_bond_forces() {
     const double t = parameters_.rock.thickness;
     const double friction = parameters_.rock.friction;
     const auto count = static_cast<std::int64_t>(bonds_.size());
-    const Particles& P = particles_;
+    const double dt = dt_;
+    // The arrays as restrict pointers: the bond records and forces written in the loop
+    // alias none of the particle state it reads, so their addresses stay in registers.
+    const Vec2* __restrict position = particles_.position.data();
+    const Vec2* __restrict velocity = particles_.velocity.data();
+    const double* __restrict spin = particles_.spin.data();
+    const double* __restrict radius = particles_.radius.data();
+    Bond* __restrict bonds = bonds_.data();
+    PairForce* __restrict forces = bond_forces_.data();
 #pragma omp parallel if (count >= parameters_.parallel_min_items)
     {
         auto& broken = broken_by_thread_[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
         for (std::int64_t k = 0; k < count; ++k) {
-            Bond& bond = bonds_[static_cast<std::size_t>(k)];
+            Bond& bond = bonds[k];
             const auto i = static_cast<std::size_t>(bond.i), j = static_cast<std::size_t>(bond.j);
-            const PairKinematics kin = pair_kinematics(P.position[i], P.position[j], P.velocity[i],
-                                                       P.velocity[j], P.spin[i], P.spin[j]);
-            PairForce& out = bond_forces_[static_cast<std::size_t>(k)];
+            const PairKinematics kin = pair_kinematics(position[i], position[j], velocity[i],
+                                                       velocity[j], spin[i], spin[j]);
+            PairForce& out = forces[k];
             if (!bond.intact) {
                 // A broken bond is an unbonded frictional contact of the same pair.
                 out = evaluate_contact({bond.normal_stiffness, bond.shear_stiffness,
                                         bond.normal_damping, bond.shear_damping, bond.shear_force,
                                         bond.normal_force},
-                                       kin, P.radius[i], P.radius[j], friction, dt_);
+                                       kin, radius[i], radius[j], friction, dt);
                 continue;
             }
-            out = evaluate_bond(bond, kin, dt_);
+            out = evaluate_bond(bond, kin, dt);
             if (failure_criterion(bond.normal_force, bond.shear_force, bond_area(bond, t),
                                   strength)) {
                 // Broken at this evaluation: no force this step, the record keeps the
@@ -414,25 +422,39 @@ void Simulation::compute_wall_forces() {
 
 void Simulation::gather_forces() {
     const auto n = static_cast<std::int64_t>(particles_.size());
-    Particles& P = particles_;
+    // Restrict pointers, as in compute_bond_forces: the sums written alias no table.
+    Vec2* __restrict force_out = particles_.force.data();
+    double* __restrict moment_out = particles_.moment.data();
+    const Incidence& bond_table = bond_incidence_;
+    const Incidence& contact_table = contact_incidence_;
+    const PairForce* __restrict bond_forces = bond_forces_.data();
+    const PairForce* __restrict contact_forces = contact_forces_.data();
 #pragma omp parallel for schedule(static) if (n >= parameters_.parallel_min_items)
     for (std::int64_t p = 0; p < n; ++p) {
         Vec2 force{};
         double moment = 0.0;
-        const auto add = [&](const Incidence& table, const std::vector<PairForce>& forces) {
-            for (std::int32_t q = table.offsets[static_cast<std::size_t>(p)];
-                 q < table.offsets[static_cast<std::size_t>(p) + 1]; ++q) {
-                const std::int32_t entry = table.entries[static_cast<std::size_t>(q)];
-                const PairForce& f = forces[static_cast<std::size_t>(entry >> 1)];
-                force += f.force_on(entry & 1);
-                moment += f.moment_on(entry & 1);
+        const auto add = [&](const Incidence& table, const PairForce* forces) {
+            const std::int32_t* __restrict entries = table.entries.data();
+            const std::int32_t begin = table.offsets[static_cast<std::size_t>(p)];
+            const std::int32_t middle = table.split[static_cast<std::size_t>(p)];
+            const std::int32_t end = table.offsets[static_cast<std::size_t>(p) + 1];
+            for (std::int32_t q = begin; q < middle; ++q) { // p is j
+                const PairForce& f = forces[entries[q]];
+                force += f.force_on_j;
+                moment += f.moment_j;
+            }
+            for (std::int32_t q = middle; q < end; ++q) { // p is i
+                const PairForce& f = forces[entries[q]];
+                force -= f.force_on_j;
+                moment += f.moment_i;
             }
         };
-        add(bond_incidence_, bond_forces_);
-        add(contact_incidence_, contact_forces_);
-        P.force[static_cast<std::size_t>(p)] = force;
-        P.moment[static_cast<std::size_t>(p)] = moment;
+        add(bond_table, bond_forces);
+        add(contact_table, contact_forces);
+        force_out[p] = force;
+        moment_out[p] = moment;
     }
+    Particles& P = particles_;
     // Wall contacts are few (the specimen's perimeter): add them in list order.
     for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
         const auto p = static_cast<std::size_t>(wall_contacts_[k].particle);
