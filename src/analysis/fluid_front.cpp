@@ -5,43 +5,37 @@
 
 namespace hfdem {
 
-std::int32_t SaturatedCluster::find(std::int32_t d) {
-    auto at = [](std::int32_t k) { return static_cast<std::size_t>(k); };
-    while (parent_[at(d)] != d) {
-        parent_[at(d)] = parent_[at(parent_[at(d)])]; // path halving
-        d = parent_[at(d)];
-    }
-    return d;
-}
-
 bool SaturatedCluster::reaches_boundary(const FlowNetwork& network,
                                         const DomainInventory& inventory, std::int32_t source) {
+    const auto at = [](std::int32_t k) { return static_cast<std::size_t>(k); };
     const std::int32_t n = network.domain_count();
-    if (source < 0 || source >= n || !inventory.saturated(static_cast<std::size_t>(source)))
+    if (source < 0 || source >= n || !inventory.saturated(at(source)))
         return false;
-    parent_.resize(static_cast<std::size_t>(n));
-    for (std::int32_t d = 0; d < n; ++d)
-        parent_[static_cast<std::size_t>(d)] = d;
-    const auto saturated_domain = [&](std::int32_t side) {
-        return is_domain(side) && inventory.saturated(static_cast<std::size_t>(side));
-    };
-    for (const FlowChannel& c : network.channels())
-        if (c.plus_side != c.minus_side && saturated_domain(c.plus_side) &&
-            saturated_domain(c.minus_side)) {
-            const std::int32_t a = find(c.plus_side), b = find(c.minus_side);
-            if (a != b)
-                parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    if (visited_.size() < at(n))
+        visited_.resize(at(n), 0);
+    const auto channels = network.channels();
+    queue_.clear();
+    queue_.push_back(source);
+    visited_[at(source)] = 1;
+    bool reached = false;
+    for (std::size_t head = 0; head < queue_.size() && !reached; ++head) {
+        const std::int32_t d = queue_[head];
+        for (const FlowCorner& corner : network.corners(d)) {
+            const FlowChannel& c = channels[at(corner.channel)];
+            const std::int32_t other = c.plus_side == d ? c.minus_side : c.plus_side;
+            if (!is_domain(other)) { // a specimen side: d is saturated and in the cluster
+                reached = true;
+                break;
+            }
+            if (visited_[at(other)] == 0 && inventory.saturated(at(other))) {
+                visited_[at(other)] = 1;
+                queue_.push_back(other);
+            }
         }
-    const std::int32_t root = find(source);
-    for (const FlowChannel& c : network.channels()) {
-        const bool plus_out = !is_domain(c.plus_side), minus_out = !is_domain(c.minus_side);
-        if (plus_out == minus_out)
-            continue; // an interior channel (or one with the outside on both sides)
-        const std::int32_t inner = plus_out ? c.minus_side : c.plus_side;
-        if (saturated_domain(inner) && find(inner) == root)
-            return true;
     }
-    return false;
+    for (const std::int32_t d : queue_)
+        visited_[at(d)] = 0;
+    return reached;
 }
 
 double saturated_area(const DomainInventory& inventory, double thickness, std::int32_t excluded) {

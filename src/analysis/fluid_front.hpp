@@ -19,16 +19,18 @@ namespace hfdem {
 // The saturated cluster of a source domain (the borehole): the domains reachable from
 // it through channels whose two sides are saturated domains (S = 1), the source
 // included when it is saturated. It REACHES THE BOUNDARY when one of its domains has a
-// channel to a specimen side (any side, drained or sealed). Union-find over the
-// channels: O(channels), allocation-free once the scratch has grown.
+// channel to a specimen side (any side, drained or sealed). A search from the source
+// through the domains' own channels (their corners): it costs the size of the cluster,
+// not of the network, which matters because the hydrofrac loop asks every step and
+// the cluster is small until breakdown. Allocation-free once the scratch has grown.
 class SaturatedCluster {
   public:
     bool reaches_boundary(const FlowNetwork& network, const DomainInventory& inventory,
                           std::int32_t source);
 
   private:
-    std::int32_t find(std::int32_t d);
-    std::vector<std::int32_t> parent_;
+    std::vector<std::uint8_t> visited_; // by domain; cleared through queue_ after a search
+    std::vector<std::int32_t> queue_;   // the domains reached, in the order found
 };
 
 // The total apparent area V_r / t of the saturated domains (S = 1), m^2, leaving out

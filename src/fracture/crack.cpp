@@ -14,11 +14,15 @@ const char* failure_criterion_name(FailureCriterion criterion) {
 
 std::optional<FailureCriterion> failure_criterion(double normal_force, double shear_force,
                                                   double area, const BondStrength& strength) {
-    if (normal_force < 0.0 && -normal_force >= strength.tensile * area) // E9
-        return FailureCriterion::tension;
-    if (std::abs(shear_force) >= strength.shear * area) // E10
-        return FailureCriterion::shear;
-    return std::nullopt;
+    // Both tests evaluated in full and joined without short-circuit: the sign of F_n
+    // follows no pattern a branch predictor learns, and the step loop asks every bond.
+    const bool tension =
+        static_cast<bool>(static_cast<int>(normal_force < 0.0) &
+                          static_cast<int>(-normal_force >= strength.tensile * area)); // E9
+    const bool shear = std::abs(shear_force) >= strength.shear * area;                 // E10
+    if (!(tension || shear))
+        return std::nullopt;
+    return tension ? FailureCriterion::tension : FailureCriterion::shear;
 }
 
 CrackMode classify_crack(double sigma, double tau) {
