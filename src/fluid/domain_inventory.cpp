@@ -18,8 +18,12 @@ namespace {
 constexpr std::size_t update_block_domains = 2048;
 constexpr std::size_t min_parallel_domains = 4096;
 
+bool valid_volume(double v) {
+    return v > 0.0 && std::isfinite(v);
+}
+
 void check_volume(double v, std::size_t d) {
-    if (!(v > 0.0) || !std::isfinite(v)) {
+    if (!valid_volume(v)) {
         throw SimulationError("fluid domain " + std::to_string(d) +
                               " has a non-positive apparent volume " + std::to_string(v));
     }
@@ -83,7 +87,7 @@ void DomainInventory::update_apparent_volumes(std::span<const double> apparent) 
         const std::size_t end = std::min(n, begin + update_block_domains);
         InventoryCounters block{};
         for (std::size_t d = begin; d < end; ++d) {
-            if (!(apparent[d] > 0.0) || !std::isfinite(apparent[d])) {
+            if (!valid_volume(apparent[d])) {
                 first_bad = std::min(first_bad, d); // thrown below, outside the threads
                 continue;
             }
