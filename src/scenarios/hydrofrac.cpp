@@ -355,7 +355,7 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     s["crack_initiation_time_s"] =
         initiation_time ? nlohmann::ordered_json(*initiation_time - injection_time) : nullptr;
     s["first_crack_distance_from_centre_mm"] =
-        initiation_pressure ? nlohmann::ordered_json(1e3 * first_crack_distance) : nullptr;
+        initiation_pressure ? nlohmann::ordered_json(first_crack_distance / mm) : nullptr;
     s["crack_initiation_step"] =
         initiation_step ? nlohmann::ordered_json(*initiation_step) : nullptr;
     s["breakdown_pressure_mpa"] = peak_pressure / mpa;
@@ -369,7 +369,7 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
         total > 0 ? 100.0 * static_cast<double>(tensile) / static_cast<double>(total) : 0.0;
     s["crack_energy_tensile_j"] = energy_tensile;
     s["crack_energy_shear_j"] = energy_shear;
-    s["total_crack_length_mm"] = 1e3 * length;
+    s["total_crack_length_mm"] = length / mm;
     s["fracture_azimuth_deg"] = azimuth ? nlohmann::ordered_json(*azimuth) : nullptr;
     // Spec section 10: the fluid front and the crack aperture when it reaches the outline.
     s["fluid_at_boundary_step"] = boundary_step ? nlohmann::ordered_json(*boundary_step) : nullptr;
