@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace hfdem {
@@ -31,6 +32,29 @@ class SaturatedCluster {
   private:
     std::vector<std::uint8_t> visited_; // by domain; cleared through queue_ after a search
     std::vector<std::int32_t> queue_;   // the domains reached, in the order found
+};
+
+// The fluid front's detector (docs/long-runs.md): the first step at which the
+// borehole's saturated cluster reaches the boundary, with the time and the borehole
+// pressure then. Its state is the three plain fields; the cluster is scratch.
+struct FluidAtBoundary {
+    std::optional<std::int64_t> step;
+    double time = 0.0;
+    double borehole_pressure = 0.0;
+
+    // True once: at the first call at which the cluster of `source` reaches the boundary.
+    bool observe(const FlowNetwork& network, const DomainInventory& inventory,
+                 std::int32_t source, std::int64_t at_step, double at_time, double pressure) {
+        if (step || !cluster_.reaches_boundary(network, inventory, source))
+            return false;
+        step = at_step;
+        time = at_time;
+        borehole_pressure = pressure;
+        return true;
+    }
+
+  private:
+    SaturatedCluster cluster_;
 };
 
 // The total apparent area V_r / t of the saturated domains (S = 1), m^2, leaving out
