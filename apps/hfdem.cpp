@@ -56,20 +56,16 @@ int command_run(const std::string& case_file, const std::string& out_dir, int th
     options.checkpoint_file = std::filesystem::path(out_dir) / hfdem::checkpoint_file_name;
     options.resume = resume;
     options.stop_signal = hfdem::requested_stop_signal;
+    options.output_dir = out_dir;
     hfdem::ScenarioResult result = hfdem::run_scenario(config, options);
     result.summary["case_file"] = case_file;
     hfdem::write_scenario_result(out_dir, result);
     if (result.stop_signal != 0) {
         const std::string reason = result.summary["stop_reason"].get<std::string>();
-        if (std::filesystem::exists(options.checkpoint_file))
-            std::cerr << fmt::format("hfdem: {}: wrote the checkpoint {} and a partial report to "
-                                     "{}; continue with: hfdem run {} --out {} --resume\n",
-                                     reason, options.checkpoint_file.string(), out_dir, case_file,
-                                     out_dir);
-        else // a scenario that keeps no checkpoint (hydrofrac, permeability)
-            std::cerr << fmt::format("hfdem: {}: wrote a partial report to {}; this scenario "
-                                     "keeps no checkpoint: rerun with --overwrite\n",
-                                     reason, out_dir);
+        std::cerr << fmt::format("hfdem: {}: wrote the checkpoint {} and a partial report to {}; "
+                                 "continue with: hfdem run {} --out {} --resume\n",
+                                 reason, options.checkpoint_file.string(), out_dir, case_file,
+                                 out_dir);
         return 128 + result.stop_signal;
     }
     if (!quiet)
@@ -147,6 +143,7 @@ int command_calibrate_permeability(const std::string& case_file, const std::stri
     hfdem::RunOptions options;
     options.threads = threads;
     options.stop_signal = hfdem::requested_stop_signal;
+    options.output_dir = out_dir; // each trial's snapshots; the last trial's stay
     int count = 0;
     const auto progress = [&](const hfdem::CalibrationIteration& step) {
         if (!quiet)

@@ -43,8 +43,8 @@ struct FluidAtBoundary {
     double borehole_pressure = 0.0;
 
     // True once: at the first call at which the cluster of `source` reaches the boundary.
-    bool observe(const FlowNetwork& network, const DomainInventory& inventory,
-                 std::int32_t source, std::int64_t at_step, double at_time, double pressure) {
+    bool observe(const FlowNetwork& network, const DomainInventory& inventory, std::int32_t source,
+                 std::int64_t at_step, double at_time, double pressure) {
         if (step || !cluster_.reaches_boundary(network, inventory, source))
             return false;
         step = at_step;

@@ -9,19 +9,20 @@
 //       12     4  reserved, 0
 //       16     8  fingerprint of the case's physics (case_fingerprint)
 //       24     8  payload size P in bytes
-//       32     P  payload: hfdem version, SimulationState (fluid included), scenario
-//                 recorder
+//       32     P  payload: hfdem version, SimulationState (fluid included), the
+//                 scenario's section (name, version, bytes: opaque to io)
 //   32 + P     8  FNV-1a 64 of bytes [0, 32 + P)
 //
 // All numbers are little-endian; doubles are stored as their IEEE-754 bits, so a
 // round trip is exact (NaN payloads and -0 included).
 
+#include "io/binary_codec.hpp"
 #include "io/case_config.hpp"
-#include "scenarios/platen_recorder.hpp"
 #include "simulation/simulation_state.hpp"
 
 #include <cstdint>
 #include <filesystem>
+#include <fmt/format.h>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -29,19 +30,30 @@
 namespace hfdem {
 
 inline constexpr std::string_view checkpoint_magic = "HFDEMCKP";
-// 2: the fluid stage (FluidState) and the records' adjoining flags. A file of another
-// version is refused; there is no conversion.
-inline constexpr std::uint32_t checkpoint_format_version = 2;
+// 2: the fluid stage (FluidState) and the records' adjoining flags. 3: the scenario's
+// state as an opaque, versioned section. A file of another version is refused; there is
+// no conversion.
+inline constexpr std::uint32_t checkpoint_format_version = 3;
 inline constexpr std::size_t checkpoint_header_size = 32;
 inline constexpr std::size_t checkpoint_checksum_size = 8;
 // The name of the checkpoint in an output directory; only the latest is kept.
 inline constexpr std::string_view checkpoint_file_name = "checkpoint.bin";
 
+// The scenario's part of a checkpoint: its loop state (samples so far, detectors, the
+// phase it is in), written and read by the scenario's recorder with io/binary_codec.hpp.
+// io only carries it: it knows no scenario type (serialization depends on what it saves,
+// never the reverse).
+struct ScenarioSection {
+    std::string name;          // which recorder wrote it: "platen", "hydrofrac", ...
+    std::uint32_t version = 0; // the recorder's own format version
+    std::string bytes;
+};
+
 struct Checkpoint {
     std::uint64_t case_fingerprint = 0;
     std::string hfdem_version; // of the program that wrote it
     SimulationState simulation;
-    PlatenRecorder recorder; // the platen tests' loop state (UCS, Brazilian)
+    ScenarioSection scenario;
 };
 
 // A checkpoint that cannot be used: the message names the file and the reason.
@@ -49,6 +61,34 @@ class CheckpointError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
 };
+
+// The scenario's section decoded by `read` (a function of BinaryReader&), after checking
+// that the section is the scenario's (`name`) in the recorder's `version`; a section
+// that is not, that `read` finds malformed or that has bytes left over is refused with
+// a CheckpointError naming `file_name`.
+template <class Read>
+auto decode_scenario_section(const ScenarioSection& section, std::string_view name,
+                             std::uint32_t version, const std::string& file_name, Read read) {
+    const auto refuse = [&](const std::string& reason) {
+        return CheckpointError(fmt::format("checkpoint {} refused: {}", file_name, reason));
+    };
+    if (section.name != name)
+        throw refuse(fmt::format("it holds the state of a {} run, not of a {} run",
+                                 section.name.empty() ? "different" : section.name, name));
+    if (section.version != version)
+        throw refuse(fmt::format("its {} section is version {}, this hfdem reads version {}", name,
+                                 section.version, version));
+    try {
+        BinaryReader r(section.bytes);
+        auto value = read(r);
+        if (r.remaining() != 0)
+            throw MalformedData{
+                fmt::format("{} bytes of the {} section are left over", r.remaining(), name)};
+        return value;
+    } catch (const MalformedData& m) {
+        throw refuse(fmt::format("malformed {} section: {}", name, m.what));
+    }
+}
 
 // FNV-1a 64-bit hash (offset basis 14695981039346656037, prime 1099511628211).
 std::uint64_t fnv1a64(std::string_view bytes);

@@ -3,13 +3,8 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/plot_runner.hpp"
-#include "io/table_writers.hpp"
-#include "io/vtk_writer.hpp"
 
-#include <algorithm>
 #include <stdexcept>
-#include <utility>
-#include <vector>
 
 namespace hfdem {
 
@@ -41,52 +36,6 @@ void prepare_output_directory(const std::filesystem::path& dir, OutputMode mode)
         return;
     }
     fs::create_directories(dir);
-}
-
-void write_scenario_result(const std::filesystem::path& dir, const ScenarioResult& result) {
-    write_file_atomically(dir / "summary.json", result.summary.dump(2) + "\n");
-    write_file_atomically(dir / "timeseries.csv", result.timeseries_csv);
-    write_file_atomically(dir / "cracks.csv", cracks_csv(result.cracks));
-    write_file_atomically(dir / "particles.csv", particles_csv(result.particles));
-    write_file_atomically(dir / "bonds.csv", bonds_csv(result.bonds, result.thickness));
-    for (const auto& m : result.stress_maps)
-        write_file_atomically(dir / m.file, stress_map_csv(m.map));
-    if (result.snapshots.empty())
-        return;
-    // Each snapshot is up to four datasets of one time step of the series: part 0 the
-    // particles, 1 the domains, 2 the intact bonds, 3 the cracks. The series lists them in
-    // time order (a snapshot found later, like the breakdown, may come earlier); when two
-    // snapshots fall on the same time (a scheduled one at the breakdown step, say) both
-    // are written but the series lists the first only, so every (time, part) is listed once.
-    std::vector<const Snapshot*> order;
-    for (const Snapshot& s : result.snapshots)
-        order.push_back(&s);
-    std::stable_sort(order.begin(), order.end(),
-                     [](const Snapshot* a, const Snapshot* b) { return a->time < b->time; });
-    std::filesystem::create_directories(dir / "snapshots");
-    PvdSeries series(dir / "snapshots.pvd");
-    const auto listed = [&](double time, int part) {
-        for (const auto& e : series.entries())
-            if (e.time == time && e.part == part)
-                return true;
-        return false;
-    };
-    for (const Snapshot* s : order) {
-        const std::pair<const char*, const VtkPolyData*> parts[] = {{"particles", &s->particles},
-                                                                    {"domains", &s->domains},
-                                                                    {"bonds", &s->bonds},
-                                                                    {"cracks", &s->cracks}};
-        for (int part = 0; part < 4; ++part) {
-            const auto& [name, data] = parts[part];
-            if (part > 0 && data->points.empty())
-                continue;
-            const std::string file = "snapshots/" + s->label + "_" + name + ".vtp";
-            write_vtp(dir / file, *data);
-            if (!listed(s->time, part))
-                series.add(s->time, file, part);
-        }
-    }
-    series.write();
 }
 
 } // namespace hfdem

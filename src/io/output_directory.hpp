@@ -1,7 +1,5 @@
 #pragma once
 
-#include "scenarios/scenario_result.hpp"
-
 #include <filesystem>
 
 namespace hfdem {
@@ -17,9 +15,5 @@ enum class OutputMode {
 // figures directory DIR/figures/.
 // resume: `dir` must hold checkpoint.bin, else CheckpointError (io/checkpoint.hpp).
 void prepare_output_directory(const std::filesystem::path& dir, OutputMode mode);
-
-// Writes summary.json, timeseries.csv, cracks.csv, particles.csv and bonds.csv, each
-// atomically.
-void write_scenario_result(const std::filesystem::path& dir, const ScenarioResult& result);
 
 } // namespace hfdem

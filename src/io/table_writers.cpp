@@ -1,7 +1,6 @@
 #include "io/table_writers.hpp"
 
 #include "core/constants.hpp"
-#include "mechanics/bond_law.hpp"
 
 #include <fmt/format.h>
 #include <iterator>
@@ -18,13 +17,13 @@ std::string particles_csv(const Particles& p) {
     return out;
 }
 
-std::string bonds_csv(const Bonds& bonds, double thickness) {
+std::string bonds_csv(const Bonds& bonds, std::span<const BondStress> stresses) {
     std::string out = "id,i,j,intact,width_mm,rest_distance_mm,normal_force_n,shear_force_n,"
                       "moment_n_m,normal_stress_mpa,shear_stress_mpa\n";
     auto it = std::back_inserter(out);
     for (std::size_t k = 0; k < bonds.size(); ++k) {
         const Bond& b = bonds[k];
-        const BondStress s = bond_stress(b, thickness);
+        const BondStress& s = stresses[k];
         fmt::format_to(it, "{},{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g}\n", k, b.i,
                        b.j, b.intact ? 1 : 0, b.width / mm, b.rest_distance / mm, b.normal_force,
                        b.shear_force, b.moment, s.normal / mpa, s.shear / mpa);

@@ -2,16 +2,19 @@
 
 #include "analysis/stress_map.hpp"
 #include "fracture/crack.hpp"
+#include "mechanics/bond_law.hpp"
 #include "model/bonds.hpp"
 #include "model/particles.hpp"
 
+#include <span>
 #include <string>
 
 namespace hfdem {
 
 // CSV texts of the state and of the crack catalogue (engineering units in the headers).
 std::string particles_csv(const Particles& particles);
-std::string bonds_csv(const Bonds& bonds, double thickness);
+// `stresses`: the E3 stresses of the bonds (bond_stress), one per bond.
+std::string bonds_csv(const Bonds& bonds, std::span<const BondStress> stresses);
 std::string cracks_csv(const CrackCatalogue& cracks);
 // A stress map (E22): header x_mm,y_mm,sigma_1_mpa,sigma_2_mpa,valid and one row per grid
 // point, row by row (x fastest), compression positive, sigma_1 >= sigma_2; a point that

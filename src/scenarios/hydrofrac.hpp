@@ -20,7 +20,9 @@ namespace hfdem {
 // before_injection, before_initiation, breakdown and final (the middle two replayed
 // exactly from the state kept at the start of each output interval) and every
 // output.snapshot_interval_steps; stress maps at before_injection and before_initiation;
-// progress on stderr. Checkpoints are not kept yet: --resume is refused.
+// progress on stderr. Checkpoints (the engine and HydrofracRecorder) every
+// [checkpoint] interval, on a stop request and at the end; with RunOptions::resume the
+// run continues from the checkpoint to the results of an uninterrupted run.
 ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options);
 
 } // namespace hfdem

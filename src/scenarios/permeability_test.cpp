@@ -2,95 +2,41 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
-#include "core/wall_clock.hpp"
+#include "core/stop_signal.hpp"
 #include "hfdem/version.hpp"
-#include "io/checkpoint.hpp"
-#include "scenarios/confinement.hpp"
-#include "scenarios/scenario_progress.hpp"
+#include "io/summary.hpp"
+#include "scenarios/permeability_recorder.hpp"
+#include "scenarios/run_session.hpp"
+#include "scenarios/snapshot.hpp"
 #include "scenarios/specimen_setup.hpp"
-#include "simulation/numerical_guard.hpp"
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
-#include <iostream>
 #include <iterator>
-#include <omp.h>
+#include <memory>
 
 namespace hfdem {
 
 namespace {
 
-// The flows through the inlet (left) and outlet (right) sides in the last fluid step.
-struct SideFlows {
-    double in = 0.0;  // m^3/s into the specimen through the left side
-    double out = 0.0; // m^3/s out through the right side
-};
-SideFlows side_flows(const FluidCoupling& fluid) {
-    const auto& rate = fluid.side_inflow_rate();
-    return {rate[static_cast<std::size_t>(WallSide::left)],
-            -rate[static_cast<std::size_t>(WallSide::right)]};
-}
-
 // E26 for a flow Q across the specimen.
-struct Geometry {
-    double length = 0.0; // W, along the flow (x)
-    double height = 0.0; // H
-    double thickness = 1.0;
-    double pressure_drop = 0.0; // P_in - P_out
-};
-double permeability(double flow, double viscosity, const Geometry& g) {
+double permeability(double flow, double viscosity, const FlowGeometry& g) {
     return flow * viscosity * g.length / (g.height * g.thickness * g.pressure_drop);
 }
 
-struct SteadyPhase {
-    SideFlows flows;
-    double fluid_time = 0.0; // fluid time the phase took to reach steady state, s
-    std::int64_t steps = 0;
-    bool steady = false;
-    int stop_signal = 0;
-};
+const char* phase_label(PermeabilityPhase phase) {
+    return phase == PermeabilityPhase::frozen ? "frozen" : "settled";
+}
 
-// Fluid-only implicit steps from dt0, growing by `growth`, until the inflow equals the
-// outflow and no longer changes (both within tolerance x Q_in).
-SteadyPhase run_to_steady_state(Simulation& sim, const PermeabilityConfig& config, double dt0,
-                                const Geometry& geometry, const char* phase, std::string& csv,
-                                const RunOptions& options) {
-    SteadyPhase result;
-    FluidCoupling& fluid = sim.fluid();
-    const double start_time = fluid.time();
-    double dt = dt0;
-    double previous_in = 0.0;
+std::string timeseries_csv(const std::vector<PermeabilitySample>& samples) {
+    std::string csv = "phase,fluid_step,fluid_time_s,fluid_dt_s,q_in_m3_s,q_out_m3_s,"
+                      "permeability_m2,fluid_balance_relative_error,stored_volume_m3\n";
     auto it = std::back_inserter(csv);
-    while (result.steps < config.max_fluid_steps) {
-        sim.step_fluid_only(dt);
-        ++result.steps;
-        result.flows = side_flows(fluid);
-        const double q_in = result.flows.in, q_out = result.flows.out;
-        const FluidBalanceReport balance = fluid.balance_report();
-        fmt::format_to(
-            it, "{},{},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g}\n", phase, result.steps,
-            fluid.time(), dt, q_in, q_out,
-            permeability(0.5 * (q_in + q_out), fluid.parameters().fluid.viscosity, geometry),
-            balance.relative_error, balance.stored);
-        if (!std::isfinite(q_in) || !std::isfinite(q_out))
-            throw SimulationError(fmt::format("permeability test: non-finite flow after {} "
-                                              "fluid steps ({} phase)",
-                                              result.steps, phase));
-        const double tolerance = config.steady_tolerance * std::abs(q_in);
-        if (q_in > 0.0 && std::abs(q_in - q_out) <= tolerance &&
-            std::abs(q_in - previous_in) <= tolerance) {
-            result.steady = true;
-            break;
-        }
-        previous_in = q_in;
-        dt *= config.fluid_step_growth;
-        if (options.stop_signal && (result.stop_signal = options.stop_signal()) != 0)
-            break;
-    }
-    result.fluid_time = fluid.time() - start_time;
-    return result;
+    for (const PermeabilitySample& s : samples)
+        fmt::format_to(it, "{},{},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g}\n",
+                       phase_label(s.phase), s.fluid_step, s.fluid_time, s.fluid_dt, s.inflow,
+                       s.outflow, s.permeability, s.balance_relative_error, s.stored_volume);
+    return csv;
 }
 
 // The mean over the channels of w^3 / (12 L_p): the permeability of a square lattice
@@ -109,158 +55,309 @@ double lattice_estimate(const FluidCoupling& fluid, const Particles& particles) 
     return sum / static_cast<double>(channels.size());
 }
 
-} // namespace
+// The test's phases after one another, each on the run loop; the recorder says where
+// the test is, so that a stopped test continues in the phase it was in.
+class PermeabilityRun {
+  public:
+    PermeabilityRun(const CaseConfig& config, const RunOptions& options, RunSession& session,
+                    Simulation& sim, PermeabilityRecorder& rec)
+        : config_(config), perm_(config.permeability), options_(options), session_(session),
+          sim_(sim), rec_(rec) {}
 
-ScenarioResult run_permeability(const CaseConfig& config, const RunOptions& options) {
-    if (options.resume)
-        throw CheckpointError(
-            "the permeability test keeps no checkpoints (its fluid-only phases take minutes, not "
-            "hours): run it again with --overwrite");
-    const auto start = std::chrono::steady_clock::now();
-    omp_set_num_threads(options.threads);
-    Specimen specimen = build_specimen(config, confinement_walls(config));
-    Simulation& sim = *specimen.simulation;
-    ProgressLine progress = ProgressLine::for_stderr("permeability", options.quiet);
-    const auto say = [&](const std::string& line) { progress.message(line); };
-    say(fmt::format("{} particles, {} bonds, dt = {:.3g} s", sim.particles().size(),
-                    sim.bonds().size(), sim.time_step()));
-
-    ScenarioResult r;
-    const ConfinementOutcome confinement =
-        confine_specimen(sim, config.confinement,
-                         confinement_progress_hook(progress, sim, start, options.stop_signal));
-    if (confinement.steps > 0)
-        say(fmt::format("confined in {} steps (walls within {:.2g} % of their targets)",
-                        confinement.steps, 100.0 * confinement.worst_relative_error));
-
-    const SpecimenShape& shape = config.packing.shape;
-    sim.enable_fluid(fluid_parameters(config), borehole_ring_particles(specimen.packing),
-                     shape.width, shape.height);
-    FluidCoupling& fluid = sim.fluid();
-    fluid.saturate_all();
-    say(fmt::format("fluid on: {} domains, {} channels, scheme {}", fluid.network().domain_count(),
-                    fluid.network().channels().size(),
-                    fluid_scheme_name(fluid.parameters().solver.scheme)));
-
-    Geometry geometry;
-    const bool confined = confinement.steps > 0;
-    geometry.length = confined ? sim.wall_length(WallSide::bottom) : shape.width;
-    geometry.height = confined ? sim.wall_length(WallSide::left) : shape.height;
-    geometry.thickness = config.rock.thickness;
-    const auto& sides = config.fluid.boundaries;
-    geometry.pressure_drop = sides[static_cast<std::size_t>(WallSide::left)].pressure -
-                             sides[static_cast<std::size_t>(WallSide::right)].pressure;
-    const double mu = config.fluid.fluid.viscosity;
-
-    r.snapshots.push_back(take_snapshot(sim, "initial", fluid.time()));
-    std::string csv = "phase,fluid_step,fluid_time_s,fluid_dt_s,q_in_m3_s,q_out_m3_s,"
-                      "permeability_m2,fluid_balance_relative_error,stored_volume_m3\n";
-    const SteadyPhase first = run_to_steady_state(sim, config.permeability, sim.time_step(),
-                                                  geometry, "frozen", csv, options);
-    const double k_frozen = permeability(0.5 * (first.flows.in + first.flows.out), mu, geometry);
-    say(fmt::format("steady after {} fluid steps, {:.4g} s of fluid time: k = {:.4g} m^2",
-                    first.steps, first.fluid_time, k_frozen));
-    int stop_signal = first.stop_signal;
-    if (!first.steady && stop_signal == 0)
-        throw SimulationError(fmt::format(
-            "permeability test: the flow is not steady after {} fluid steps (Q_in {:.4g}, Q_out "
-            "{:.4g} m^3/s); raise permeability.max_fluid_steps or steady_tolerance",
-            first.steps, first.flows.in, first.flows.out));
-
-    SteadyPhase last = first;
-    std::int64_t coupled = 0;
-    bool settled = false;
-    const PermeabilityConfig& perm = config.permeability;
-    if (stop_signal == 0 && perm.settle_max_steps > 0) {
-        const HealthLimits limits = platen_health_limits(sim);
-        double peak_energy = 0.0;
-        int checks = 0;
-        while (coupled < perm.settle_max_steps && stop_signal == 0) {
-            const std::int64_t burst =
-                std::min<std::int64_t>(1000, perm.settle_max_steps - coupled);
-            sim.run(burst);
-            coupled += burst;
-            ++checks;
-            if (const auto diagnosis = check_numerical_health(sim, limits))
-                throw SimulationError(diagnosis->message());
-            const double energy = sim.kinetic_energy();
-            peak_energy = std::max(peak_energy, energy);
-            if (checks >= 5 && energy <= perm.settle_kinetic_fraction * peak_energy) {
-                settled = true;
-                break;
-            }
-            if (options.stop_signal)
-                stop_signal = options.stop_signal();
-        }
-        say(fmt::format("{} coupled steps, kinetic energy {:.3g} J (peak {:.3g} J){}", coupled,
-                        sim.kinetic_energy(), peak_energy, settled ? "" : ", not settled"));
-        if (stop_signal == 0) {
-            last =
-                run_to_steady_state(sim, perm, sim.time_step(), geometry, "settled", csv, options);
-            stop_signal = last.stop_signal;
-        }
+    void checkpoint() {
+        session_.write_checkpoint(
+            sim_, permeability_section(rec_, rec_.wall_seconds + session_.wall_seconds()));
     }
-    const double q = 0.5 * (last.flows.in + last.flows.out);
-    const double k = permeability(q, mu, geometry);
-    r.snapshots.push_back(take_snapshot(sim, "steady", fluid.time()));
-    say(fmt::format("k = {:.4g} m^2 (Q_in {:.4g}, Q_out {:.4g} m^3/s)", k, last.flows.in,
-                    last.flows.out));
+    void say(const std::string& line) { session_.progress().message(line); }
+    void snapshot(std::string label) {
+        rec_.snapshots.push_back(write_snapshot_files(
+            options_.output_dir, take_snapshot(sim_, std::move(label), sim_.fluid().time())));
+    }
 
+    // Phase 0 (spec section 6): the servo walls to the confining stresses, if any.
+    LoopOutcome confine() {
+        if (!rec_.confinement.active)
+            return {};
+        const ConfinementServo approach(sim_, config_.confinement);
+        RunLoop loop([&] { sim_.step(); }, [&] { return sim_.step_count(); });
+        schedule_confinement(loop, sim_, config_.confinement, rec_.confinement);
+        loop.after_step(every_steps(config_.output.interval_steps), [&] { checkpoint_if_due(); });
+        session_.poll_stop_request(loop);
+        const LoopOutcome outcome = loop.run();
+        if (!outcome.interrupted())
+            say(fmt::format("confined in {} steps (walls within {:.2g} % of their targets)",
+                            rec_.confinement.steps, 100.0 * rec_.confinement.worst_relative_error));
+        return outcome;
+    }
+
+    // The fluid on, every domain saturated at 0 Pa, E26's geometry (the walls' lengths
+    // when confined), phase 1 ready.
+    void start_flow() {
+        const SpecimenShape& shape = config_.packing.shape;
+        sim_.enable_fluid(fluid_parameters(config_), rec_.borehole_ring, shape.width, shape.height);
+        FluidCoupling& fluid = sim_.fluid();
+        fluid.saturate_all();
+        say(fmt::format("fluid on: {} domains, {} channels, scheme {}",
+                        fluid.network().domain_count(), fluid.network().channels().size(),
+                        fluid_scheme_name(fluid.parameters().solver.scheme)));
+        const bool confined = rec_.confinement.steps > 0;
+        FlowGeometry& g = rec_.geometry;
+        g.length = confined ? sim_.wall_length(WallSide::bottom) : shape.width;
+        g.height = confined ? sim_.wall_length(WallSide::left) : shape.height;
+        g.thickness = config_.rock.thickness;
+        const auto& sides = config_.fluid.boundaries;
+        g.pressure_drop = sides[static_cast<std::size_t>(WallSide::left)].pressure -
+                          sides[static_cast<std::size_t>(WallSide::right)].pressure;
+        snapshot("initial");
+        rec_.frozen = start_steady_phase();
+        rec_.phase = PermeabilityPhase::frozen;
+    }
+
+    // A steady-state phase (1 or 3): fluid-only implicit steps from the mechanical step,
+    // growing geometrically, until the inflow equals the outflow and no longer changes
+    // (both within tolerance x Q_in), at most max_fluid_steps.
+    LoopOutcome run_to_steady_state(SteadyPhaseState& phase, PermeabilityPhase which) {
+        if (phase.steady || phase.steps >= perm_.max_fluid_steps)
+            return {};
+        FluidCoupling& fluid = sim_.fluid();
+        RunLoop loop([&] { sim_.step_fluid_only(phase.dt); }, [&] { return phase.steps; });
+        loop.observe([&] {
+            ++phase.steps;
+            const auto& rate = fluid.side_inflow_rate();
+            phase.inflow = rate[static_cast<std::size_t>(WallSide::left)];
+            phase.outflow = -rate[static_cast<std::size_t>(WallSide::right)];
+            const FluidBalanceReport balance = fluid.balance_report();
+            const double k = permeability(0.5 * (phase.inflow + phase.outflow),
+                                          fluid.parameters().fluid.viscosity, rec_.geometry);
+            rec_.samples.push_back({which, phase.steps, fluid.time(), phase.dt, phase.inflow,
+                                    phase.outflow, k, balance.relative_error, balance.stored});
+            if (!std::isfinite(phase.inflow) || !std::isfinite(phase.outflow))
+                throw SimulationError(fmt::format("permeability test: non-finite flow after {} "
+                                                  "fluid steps ({} phase)",
+                                                  phase.steps, phase_label(which)));
+            if (phase.detector.observe(phase.inflow, phase.outflow)) {
+                phase.steady = true;
+                loop.stop("steady");
+                return;
+            }
+            phase.dt *= perm_.fluid_step_growth;
+            if (phase.steps >= perm_.max_fluid_steps)
+                loop.stop("not steady");
+            else
+                checkpoint_if_due();
+        });
+        session_.poll_stop_request(loop, {}, 1); // a fluid-only step takes a while
+        return loop.run();
+    }
+
+    // After phase 1: its permeability; phase 2 next, or the end without settling.
+    void end_frozen() {
+        const SteadyPhaseState& first = rec_.frozen;
+        rec_.frozen_fluid_time = sim_.fluid().time() - first.start_time;
+        say(fmt::format("steady after {} fluid steps, {:.4g} s of fluid time: k = {:.4g} m^2",
+                        first.steps, rec_.frozen_fluid_time, phase_permeability(first)));
+        if (!first.steady)
+            throw SimulationError(fmt::format(
+                "permeability test: the flow is not steady after {} fluid steps (Q_in {:.4g}, "
+                "Q_out {:.4g} m^3/s); raise permeability.max_fluid_steps or steady_tolerance",
+                first.steps, first.inflow, first.outflow));
+        rec_.settle_origin = sim_.step_count();
+        rec_.settling = {perm_.settle_kinetic_fraction, 5, 0.0, 0};
+        rec_.phase =
+            perm_.settle_max_steps > 0 ? PermeabilityPhase::settling : PermeabilityPhase::finished;
+    }
+
+    // Phase 2: coupled steps until the skeleton has settled under the seepage forces (the
+    // kinetic energy below settle_kinetic_fraction x its peak), checked every 1000 steps,
+    // at most settle_max_steps.
+    LoopOutcome settle() {
+        RunLoop loop([&] { sim_.step(); }, [&] { return sim_.step_count(); });
+        loop.after_step(
+            [&](std::int64_t step) {
+                const std::int64_t done = step - rec_.settle_origin;
+                return done % 1000 == 0 || done == perm_.settle_max_steps;
+            },
+            [&] {
+                rec_.coupled_steps = sim_.step_count() - rec_.settle_origin;
+                session_.check_health(sim_);
+                if (rec_.settling.observe(sim_.kinetic_energy())) {
+                    rec_.skeleton_settled = true;
+                    loop.stop("settled");
+                } else if (rec_.coupled_steps >= perm_.settle_max_steps) {
+                    loop.stop("not settled");
+                } else {
+                    checkpoint_if_due();
+                }
+            });
+        session_.poll_stop_request(loop);
+        const LoopOutcome outcome = loop.run();
+        if (!outcome.interrupted()) {
+            say(fmt::format("{} coupled steps, kinetic energy {:.3g} J (peak {:.3g} J){}",
+                            rec_.coupled_steps, sim_.kinetic_energy(), rec_.settling.peak_energy,
+                            rec_.skeleton_settled ? "" : ", not settled"));
+            rec_.settled = start_steady_phase();
+            rec_.phase = PermeabilityPhase::settled;
+        }
+        return outcome;
+    }
+
+    double phase_permeability(const SteadyPhaseState& phase) const {
+        return permeability(0.5 * (phase.inflow + phase.outflow), config_.fluid.fluid.viscosity,
+                            rec_.geometry);
+    }
+
+  private:
+    SteadyPhaseState start_steady_phase() const {
+        SteadyPhaseState phase;
+        phase.dt = sim_.time_step();
+        phase.start_time = sim_.fluid().time();
+        phase.detector.tolerance = perm_.steady_tolerance;
+        return phase;
+    }
+    void checkpoint_if_due() {
+        if (session_.checkpoint_due(sim_.step_count()))
+            checkpoint();
+    }
+
+    const CaseConfig& config_;
+    const PermeabilityConfig& perm_;
+    const RunOptions& options_;
+    RunSession& session_;
+    Simulation& sim_;
+    PermeabilityRecorder& rec_;
+};
+
+ScenarioResult permeability_result(const CaseConfig& config, Simulation& sim,
+                                   const PermeabilityRecorder& rec, const PermeabilityRun& run,
+                                   const std::string& stop_reason, int stop_signal,
+                                   double wall_seconds, int threads) {
+    FluidCoupling& fluid = sim.fluid();
+    // The permeability of the last steady phase: phase 3 once it ran, else phase 1.
+    const bool settled_phase = rec.phase >= PermeabilityPhase::settled;
+    const SteadyPhaseState& last = settled_phase ? rec.settled : rec.frozen;
     const FluidBalanceReport balance = fluid.balance_report();
-    const double wall_seconds = seconds_since(start);
-    auto& s = r.summary;
-    s["scenario"] = scenario_name(config.scenario);
-    s["title"] = config.title;
-    s["hfdem_version"] = version_string;
-    s["particles"] = sim.particles().size();
-    s["bonds"] = sim.bonds().size();
-    s["porosity"] = specimen.packing.porosity;
-    s["domains"] = fluid.network().domain_count();
-    s["channels"] = fluid.network().channels().size();
-    s["permeability_m2"] = k;
-    s["permeability_before_settling_m2"] = k_frozen;
-    sim.fluid().evaluate_all_apertures(sim.particles(), sim.bonds(), sim.contacts());
-    s["lattice_estimate_m2"] = lattice_estimate(fluid, sim.particles());
-    s["q_in_m3_s"] = last.flows.in;
-    s["q_out_m3_s"] = last.flows.out;
-    s["flow_imbalance_relative"] = std::abs(last.flows.in - last.flows.out) / last.flows.in;
-    s["steady"] = last.steady;
-    s["time_to_steady_state_s"] = first.fluid_time;
-    s["fluid_steps"] = first.steps + (coupled > 0 ? last.steps : 0);
-    s["coupled_steps"] = coupled;
-    s["skeleton_settled"] = settled;
-    s["fluid_scheme"] = fluid_scheme_name(fluid.parameters().solver.scheme);
-    s["fluid_linear_solver"] = fluid_linear_solver_name(fluid.parameters().solver.linear_solver);
-    s["fluid_balance_relative_error"] = balance.relative_error;
-    s["fluid_balance_residual_m3"] = balance.residual;
-    s["inlet_pressure_mpa"] = sides[0].pressure / mpa;
-    s["outlet_pressure_mpa"] = sides[1].pressure / mpa;
-    s["flow_length_m"] = geometry.length;
-    s["flow_height_m"] = geometry.height;
-    s["viscosity_pa_s"] = mu;
-    s["zero_load_aperture_m"] = config.fluid.channel.zero_load_aperture;
-    s["closure_stress_mpa"] = config.fluid.channel.closure_stress / mpa;
-    s["confinement_x_mpa"] = config.confinement.stress_x / mpa;
-    s["confinement_y_mpa"] = config.confinement.stress_y / mpa;
-    s["confinement_steps"] = confinement.steps;
-    s["topology_changes"] = fluid.statistics().topology_changes;
-    s["floor_hits"] = fluid.inventory().counters.floor_hits;
-    s["steps"] = sim.step_count();
-    s["time_step_s"] = sim.time_step();
-    s["stable_time_step_s"] = specimen.stable_time_step;
-    s["simulated_time_s"] = sim.time();
-    s["fluid_time_s"] = fluid.time();
-    s["wall_time_s"] = wall_seconds;
-    s["threads"] = options.threads;
-    s["interrupted"] = stop_signal != 0;
-    s["stop_reason"] = stop_signal != 0 ? "interrupted" : (last.steady ? "steady" : "not steady");
-    r.timeseries_csv = std::move(csv);
+    const auto& sides = config.fluid.boundaries;
+    Summary s;
+    s.value("scenario", scenario_name(config.scenario));
+    s.value("title", config.title);
+    s.value("hfdem_version", version_string);
+    s.value("particles", sim.particles().size());
+    s.value("bonds", sim.bonds().size());
+    s.value("porosity", rec.porosity);
+    s.value("domains", fluid.network().domain_count());
+    s.value("channels", fluid.network().channels().size());
+    s.quantity("permeability", run.phase_permeability(last), unit::m2);
+    s.quantity("permeability_before_settling", run.phase_permeability(rec.frozen), unit::m2);
+    fluid.evaluate_all_apertures(sim.particles(), sim.bonds(), sim.contacts());
+    s.quantity("lattice_estimate", lattice_estimate(fluid, sim.particles()), unit::m2);
+    s.quantity("q_in", last.inflow, unit::m3_per_s);
+    s.quantity("q_out", last.outflow, unit::m3_per_s);
+    s.value("flow_imbalance_relative", std::abs(last.inflow - last.outflow) / last.inflow);
+    s.value("steady", last.steady);
+    s.quantity("time_to_steady_state", rec.frozen_fluid_time, unit::second);
+    s.value("fluid_steps", rec.frozen.steps + (rec.coupled_steps > 0 ? last.steps : 0));
+    s.value("coupled_steps", rec.coupled_steps);
+    s.value("skeleton_settled", rec.skeleton_settled);
+    s.value("fluid_scheme", fluid_scheme_name(fluid.parameters().solver.scheme));
+    s.value("fluid_linear_solver",
+            fluid_linear_solver_name(fluid.parameters().solver.linear_solver));
+    s.value("fluid_balance_relative_error", balance.relative_error);
+    s.quantity("fluid_balance_residual", balance.residual, unit::m3);
+    s.quantity("inlet_pressure", sides[0].pressure, unit::mpa);
+    s.quantity("outlet_pressure", sides[1].pressure, unit::mpa);
+    s.quantity("flow_length", rec.geometry.length, unit::metre);
+    s.quantity("flow_height", rec.geometry.height, unit::metre);
+    s.quantity("viscosity", config.fluid.fluid.viscosity, unit::pa_s);
+    s.quantity("zero_load_aperture", config.fluid.channel.zero_load_aperture, unit::metre);
+    s.quantity("closure_stress", config.fluid.channel.closure_stress, unit::mpa);
+    s.quantity("confinement_x", config.confinement.stress_x, unit::mpa);
+    s.quantity("confinement_y", config.confinement.stress_y, unit::mpa);
+    s.value("confinement_steps", rec.confinement.steps);
+    s.value("topology_changes", fluid.statistics().topology_changes);
+    s.value("floor_hits", fluid.inventory().counters.floor_hits);
+    s.value("steps", sim.step_count());
+    s.quantity("time_step", sim.time_step(), unit::second);
+    s.quantity("stable_time_step", rec.stable_time_step, unit::second);
+    s.quantity("simulated_time", sim.time(), unit::second);
+    s.quantity("fluid_time", fluid.time(), unit::second);
+    s.quantity("wall_time", wall_seconds, unit::second);
+    s.value("threads", threads);
+    s.value("interrupted", stop_signal != 0);
+    s.value("stop_reason", stop_reason);
+    ScenarioResult r;
+    r.summary = std::move(s.json());
+    r.timeseries_csv = timeseries_csv(rec.samples);
     r.cracks = sim.cracks();
     r.particles = sim.particles();
     r.bonds = sim.bonds();
     r.thickness = config.rock.thickness;
+    r.snapshots = rec.snapshots;
     r.stop_signal = stop_signal;
     return r;
+}
+
+} // namespace
+
+ScenarioResult run_permeability(const CaseConfig& config, const RunOptions& options) {
+    RunSession session(config, options, "permeability");
+    std::unique_ptr<Simulation> owned;
+    PermeabilityRecorder rec;
+    if (session.resuming()) {
+        rec = read_permeability_section(session.read_checkpoint(owned),
+                                        options.checkpoint_file.string());
+    } else {
+        Specimen specimen = build_specimen(config, confinement_walls(config));
+        owned = std::move(specimen.simulation);
+        session.progress().message(fmt::format("{} particles, {} bonds, dt = {:.3g} s",
+                                               owned->particles().size(), owned->bonds().size(),
+                                               owned->time_step()));
+        rec.porosity = specimen.packing.porosity;
+        rec.stable_time_step = specimen.stable_time_step;
+        rec.borehole_ring = borehole_ring_particles(specimen.packing);
+        rec.confinement = start_confinement(*owned, config.confinement);
+    }
+    Simulation& sim = *owned;
+    session.set_health_limits(platen_health_limits(sim));
+    PermeabilityRun run(config, options, session, sim, rec);
+    LoopOutcome outcome;
+    if (rec.phase == PermeabilityPhase::confinement && !(outcome = run.confine()).interrupted())
+        run.start_flow();
+    if (rec.phase == PermeabilityPhase::frozen && !outcome.interrupted() &&
+        !(outcome = run.run_to_steady_state(rec.frozen, PermeabilityPhase::frozen)).interrupted())
+        run.end_frozen();
+    if (rec.phase == PermeabilityPhase::settling && !outcome.interrupted())
+        outcome = run.settle();
+    if (rec.phase == PermeabilityPhase::settled && !outcome.interrupted() &&
+        !(outcome = run.run_to_steady_state(rec.settled, PermeabilityPhase::settled)).interrupted())
+        rec.phase = PermeabilityPhase::finished;
+    run.checkpoint(); // on a stop request, or the finished test (--resume reports it again)
+    if (rec.phase == PermeabilityPhase::confinement) { // stopped while confining: no fluid yet
+        ScenarioResult r;
+        Summary s;
+        s.value("scenario", scenario_name(config.scenario));
+        s.value("title", config.title);
+        s.value("phase", "confinement");
+        s.value("confinement_steps", rec.confinement.steps);
+        s.value("steps", sim.step_count());
+        s.quantity("wall_time", rec.wall_seconds + session.wall_seconds(), unit::second);
+        s.value("interrupted", true);
+        s.value("stop_reason", "interrupted");
+        r.summary = std::move(s.json());
+        r.timeseries_csv = timeseries_csv(rec.samples);
+        r.stop_signal = outcome.stop_signal;
+        return r;
+    }
+    const SteadyPhaseState& last =
+        rec.phase >= PermeabilityPhase::settled ? rec.settled : rec.frozen;
+    const std::string stop_reason =
+        outcome.interrupted() ? "interrupted" : (last.steady ? "steady" : "not steady");
+    if (!outcome.interrupted()) {
+        run.snapshot("steady");
+        run.say(fmt::format("k = {:.4g} m^2 (Q_in {:.4g}, Q_out {:.4g} m^3/s)",
+                            run.phase_permeability(last), last.inflow, last.outflow));
+    }
+    return permeability_result(config, sim, rec, run, stop_reason, outcome.stop_signal,
+                               rec.wall_seconds + session.wall_seconds(), options.threads);
 }
 
 } // namespace hfdem

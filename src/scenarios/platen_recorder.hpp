@@ -1,5 +1,8 @@
 #pragma once
 
+#include "analysis/peak_tracker.hpp"
+#include "io/checkpoint.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -22,7 +25,7 @@ struct PlatenSample {
 };
 
 // What the platen-test loop keeps besides the simulation, as plain data: with the
-// SimulationState it is the checkpoint of a platen test (io/checkpoint.hpp).
+// SimulationState it is the checkpoint of a platen test (its "platen" section).
 struct PlatenRecorder {
     // Reference geometry, measured once on the bonded specimen before loading.
     double height0 = 0.0;      // platen distance, m
@@ -34,10 +37,19 @@ struct PlatenRecorder {
     double stable_time_step = 0.0;
 
     std::vector<PlatenSample> samples; // the time series so far, one per output interval
-    std::size_t peak_index = 0;
-    double peak_stress = 0.0;
-    std::string stop_reason;   // empty while the test runs
-    double wall_seconds = 0.0; // spent in earlier sessions of a resumed run
+    PeakTracker peak;                  // of the axial stress; its step is the sample index
+    std::string stop_reason;           // empty while the test runs
+    double wall_seconds = 0.0;         // spent in earlier sessions of a resumed run
 };
+
+inline constexpr std::string_view platen_section_name = "platen";
+inline constexpr std::uint32_t platen_section_version = 1;
+
+ScenarioSection platen_section(const PlatenRecorder& recorder);
+// The recorder of a checkpoint's section; CheckpointError (naming `file_name`) when the
+// section is not a platen test's or is malformed (a gauge or peak naming what does not
+// exist among `particles` particles and the samples).
+PlatenRecorder read_platen_section(const ScenarioSection& section, std::size_t particles,
+                                   const std::string& file_name);
 
 } // namespace hfdem

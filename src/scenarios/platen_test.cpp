@@ -3,22 +3,18 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/stop_signal.hpp"
-#include "core/wall_clock.hpp"
 #include "hfdem/version.hpp"
-#include "io/checkpoint.hpp"
-#include "io/progress_line.hpp"
+#include "io/summary.hpp"
+#include "scenarios/run_session.hpp"
 #include "scenarios/specimen_setup.hpp"
-#include "simulation/numerical_guard.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
-#include <iostream>
 #include <iterator>
 #include <memory>
 #include <omp.h>
-#include <stdexcept>
+#include <optional>
 
 namespace hfdem {
 
@@ -98,10 +94,6 @@ ElasticFit fit_elastic(const std::vector<PlatenSample>& samples, std::size_t pea
 }
 
 namespace {
-// Between two looks at the stop request the loop runs a burst of steps, sized to take
-// about this long, so that a signal is answered within a fraction of a second.
-constexpr double burst_seconds_low = 0.05, burst_seconds_high = 0.2;
-constexpr std::int64_t first_burst_steps = 16;
 
 // Loading geometry measured once on the bonded specimen, before any step.
 void measure_reference(const Simulation& sim, const CaseConfig& config, PlatenRecorder& rec) {
@@ -137,203 +129,156 @@ PlatenSample take_sample(const Simulation& sim, const PlatenRecorder& rec,
     return s;
 }
 
-void throw_if_unhealthy(const Simulation& sim, const HealthLimits& limits) {
-    if (const auto diagnosis = check_numerical_health(sim, limits))
-        throw SimulationError(diagnosis->message());
+// A new platen test: the specimen between the platens (bottom fixed, top moving at
+// strain rate x h0; no side walls) and its reference geometry.
+std::unique_ptr<Simulation> start_platen_test(const CaseConfig& config, PlatenRecorder& rec) {
+    Specimen specimen = build_specimen(config, platen_test_walls);
+    Wall& top = specimen.simulation->walls()[WallSide::top];
+    Wall& bottom = specimen.simulation->walls()[WallSide::bottom];
+    top.control = WallControl::velocity;
+    top.inward_velocity = config.loading.strain_rate * (top.position - bottom.position);
+    bottom.control = WallControl::fixed;
+    measure_reference(*specimen.simulation, config, rec);
+    rec.porosity = specimen.packing.porosity;
+    rec.stable_time_step = specimen.stable_time_step;
+    return std::move(specimen.simulation);
 }
+
+// The post-peak stop: the stress below the fraction of the peak AND the platen gone on
+// past the peak strain, so that a local break at a platen contact (a dip the specimen
+// recovers from) does not end the test; or the strain limit.
+std::string platen_stop_reason(const LoadingConfig& loading, const PlatenRecorder& rec) {
+    const PlatenSample& s = rec.samples.back();
+    const double peak_strain = rec.samples[static_cast<std::size_t>(rec.peak.step)].axial_strain;
+    if (rec.peak.value > 0.0 && s.axial_stress < loading.stop_fraction_of_peak * rec.peak.value &&
+        s.axial_strain > (1.0 + loading.stop_strain_beyond_peak) * peak_strain)
+        return fmt::format("stress fell below {} x peak, {} x peak strain past the peak",
+                           loading.stop_fraction_of_peak, loading.stop_strain_beyond_peak);
+    if (s.axial_strain >= loading.max_strain)
+        return "axial strain reached loading.max_strain";
+    return {};
+}
+
+ProgressStatus platen_progress(const LoadingConfig& loading, const PlatenRecorder& rec) {
+    const PlatenSample& s = rec.samples.back();
+    ProgressStatus st;
+    st.phase = "loading";
+    st.step = s.step;
+    st.time = s.time;
+    st.cracks_tensile = s.cracks_tensile;
+    st.cracks_shear = s.cracks_shear;
+    st.detail = fmt::format("strain {:.4f} % | stress {:.2f} MPa (peak {:.2f})",
+                            100.0 * s.axial_strain, s.axial_stress / mpa, rec.peak.value / mpa);
+    // The platen moves at a constant speed, so the strain grows linearly with the steps:
+    // the steps left to loading.max_strain, a bound (the post-peak criterion may stop the
+    // test earlier).
+    const PlatenSample& first = rec.samples.front();
+    const double rate = (s.axial_strain - first.axial_strain) /
+                        static_cast<double>(std::max<std::int64_t>(1, s.step - first.step));
+    if (rate > 0.0) {
+        st.remaining_steps = (loading.max_strain - s.axial_strain) / rate;
+        st.eta_is_bound = true;
+    }
+    return st;
+}
+
 } // namespace
 
 PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& options) {
-    const auto session_start = std::chrono::steady_clock::now();
-    omp_set_num_threads(options.threads);
-    const std::uint64_t fingerprint = case_fingerprint(config);
-
+    RunSession session(config, options, scenario_name(config.scenario));
     std::unique_ptr<Simulation> owned;
     PlatenRecorder rec;
-    if (options.resume) {
-        Checkpoint checkpoint = read_checkpoint(options.checkpoint_file, fingerprint);
-        owned = std::make_unique<Simulation>(Particles{}, Walls{}, mechanics_parameters(config));
-        try {
-            owned->restore(checkpoint.simulation);
-        } catch (const std::invalid_argument& e) {
-            throw CheckpointError(fmt::format("checkpoint {} refused: {}",
-                                              options.checkpoint_file.string(), e.what()));
-        }
-        rec = std::move(checkpoint.recorder);
+    if (session.resuming()) {
+        const Checkpoint checkpoint = session.read_checkpoint(owned);
+        rec = read_platen_section(checkpoint.scenario, owned->particles().size(),
+                                  options.checkpoint_file.string());
         if (rec.samples.empty())
             throw CheckpointError(fmt::format("checkpoint {} refused: it holds no samples",
                                               options.checkpoint_file.string()));
-        if (checkpoint.hfdem_version != version_string)
-            std::cerr << fmt::format("hfdem: warning: the checkpoint was written by hfdem {}, "
-                                     "this is hfdem {}; the results may differ from those of an "
-                                     "uninterrupted run\n",
-                                     checkpoint.hfdem_version, version_string);
-        if (!options.quiet)
-            std::cerr << fmt::format(
-                "[{}] resuming from {} at step {} (t = {:.6g} s)\n", scenario_name(config.scenario),
-                options.checkpoint_file.string(), owned->step_count(), owned->time());
     } else {
-        // Platens only: bottom fixed, top moving; no side walls (no confinement).
-        Specimen specimen = build_specimen(config, platen_test_walls);
-        owned = std::move(specimen.simulation);
-        Wall& top = owned->walls()[WallSide::top];
-        Wall& bottom = owned->walls()[WallSide::bottom];
-        top.control = WallControl::velocity;
-        top.inward_velocity =
-            config.loading.strain_rate * (top.position - bottom.position); // strain rate x h0
-        bottom.control = WallControl::fixed;
-        measure_reference(*owned, config, rec);
-        rec.porosity = specimen.packing.porosity;
-        rec.stable_time_step = specimen.stable_time_step;
+        owned = start_platen_test(config, rec);
     }
     Simulation& sim = *owned;
+    session.set_health_limits(platen_health_limits(sim));
     const LateralGauge gauge{rec.gauge_left, rec.gauge_right};
     const double thickness = config.rock.thickness;
     if (rec.samples.empty())
         rec.samples.push_back(take_sample(sim, rec, gauge, thickness));
-    const HealthLimits limits = platen_health_limits(sim);
     const std::int64_t session_first_step = sim.step_count();
-
-    // Checkpoints: only at the end of an output interval, after the health check, so
-    // a checkpoint always holds a state that passed it.
-    auto last_checkpoint_time = session_start;
-    std::int64_t last_checkpoint_step = sim.step_count();
-    const auto write_checkpoint_now = [&] {
-        if (options.checkpoint_file.empty())
-            return;
-        Checkpoint checkpoint;
-        checkpoint.case_fingerprint = fingerprint;
-        checkpoint.hfdem_version = version_string;
-        checkpoint.simulation = sim.state();
-        checkpoint.recorder = rec;
-        checkpoint.recorder.wall_seconds = rec.wall_seconds + seconds_since(session_start);
-        write_checkpoint(options.checkpoint_file, checkpoint);
-        last_checkpoint_time = std::chrono::steady_clock::now();
-        last_checkpoint_step = sim.step_count();
-    };
-    const auto checkpoint_due = [&] {
-        const CheckpointConfig& c = config.checkpoint;
-        return (c.interval_steps > 0 &&
-                sim.step_count() - last_checkpoint_step >= c.interval_steps) ||
-               (c.interval_wall_s > 0.0 &&
-                seconds_since(last_checkpoint_time) >= c.interval_wall_s);
+    // The checkpoint's section: the recorder with the wall time of this session so far.
+    const auto section = [&] {
+        PlatenRecorder saved = rec;
+        saved.wall_seconds += session.wall_seconds();
+        return platen_section(saved);
     };
 
-    const std::int64_t interval = config.output.interval_steps;
-    std::int64_t burst = std::min(interval, first_burst_steps);
-    int stop_signal = 0;
-    ProgressLine progress = ProgressLine::for_stderr(scenario_name(config.scenario), options.quiet);
-    while (rec.stop_reason.empty()) {
-        // Advance to the next sample in bursts; a burst only decides when the stop
-        // request is looked at, never what is computed.
-        const std::int64_t next_sample = rec.samples.back().step + interval;
-        while (sim.step_count() < next_sample) {
-            const std::int64_t steps = std::min(burst, next_sample - sim.step_count());
-            const auto burst_start = std::chrono::steady_clock::now();
-            sim.run(steps);
-            const double seconds = seconds_since(burst_start);
-            if (seconds < burst_seconds_low && steps == burst)
-                burst = std::min(2 * burst, interval);
-            else if (seconds > burst_seconds_high)
-                burst = std::max<std::int64_t>(1, burst / 2);
-            if (options.stop_signal && (stop_signal = options.stop_signal()) != 0)
-                break;
-        }
-        if (stop_signal != 0)
-            break;
-
-        throw_if_unhealthy(sim, limits); // the last checkpoint stays the last good state
-        const PlatenSample s = take_sample(sim, rec, gauge, thickness);
-        rec.samples.push_back(s);
-        if (s.axial_stress > rec.peak_stress) {
-            rec.peak_stress = s.axial_stress;
-            rec.peak_index = rec.samples.size() - 1;
-        }
-        if (const double wall = seconds_since(session_start); progress.due(wall)) {
-            ProgressStatus st;
-            st.phase = "loading";
-            st.step = s.step;
-            st.time = s.time;
-            st.cracks_tensile = s.cracks_tensile;
-            st.cracks_shear = s.cracks_shear;
-            st.detail =
-                fmt::format("strain {:.4f} % | stress {:.2f} MPa (peak {:.2f})",
-                            100.0 * s.axial_strain, s.axial_stress / mpa, rec.peak_stress / mpa);
-            // The platen moves at a constant speed, so the strain grows linearly with the
-            // steps: the steps left to loading.max_strain, a bound (the post-peak
-            // criterion may stop the test earlier).
-            const PlatenSample& first = rec.samples.front();
-            const double rate = (s.axial_strain - first.axial_strain) /
-                                static_cast<double>(std::max<std::int64_t>(1, s.step - first.step));
-            if (rate > 0.0) {
-                st.remaining_steps = (config.loading.max_strain - s.axial_strain) / rate;
-                st.eta_is_bound = true;
-            }
-            progress.update(st, wall);
-        }
-        // Post-peak: the stress is below the fraction of the peak AND the platen has gone
-        // on past the peak strain, so a local break at a platen contact (a dip the
-        // specimen recovers from) does not end the test.
-        const double peak = rec.peak_stress;
-        const double peak_strain = rec.samples[rec.peak_index].axial_strain;
-        if (peak > 0.0 && s.axial_stress < config.loading.stop_fraction_of_peak * peak &&
-            s.axial_strain > (1.0 + config.loading.stop_strain_beyond_peak) * peak_strain)
-            rec.stop_reason = fmt::format(
-                "stress fell below {} x peak, {} x peak strain past the peak",
-                config.loading.stop_fraction_of_peak, config.loading.stop_strain_beyond_peak);
-        else if (s.axial_strain >= config.loading.max_strain)
-            rec.stop_reason = "axial strain reached loading.max_strain";
-        else if (checkpoint_due())
-            write_checkpoint_now();
-    }
-    progress.finish();
-    if (stop_signal != 0)
-        throw_if_unhealthy(sim, limits); // never checkpoint a state that went bad
+    // A sample every output interval; after its health check, the stop test, else a
+    // periodic checkpoint when one is due (so a checkpoint holds a state that passed it).
+    RunLoop loop([&] { sim.step(); }, [&] { return sim.step_count(); });
+    loop.after_step(every_steps(config.output.interval_steps, rec.samples.front().step), [&] {
+        session.check_health(sim); // the last checkpoint stays the last good state
+        rec.samples.push_back(take_sample(sim, rec, gauge, thickness));
+        const PlatenSample& s = rec.samples.back();
+        rec.peak.observe(s.axial_stress, static_cast<std::int64_t>(rec.samples.size() - 1), s.time);
+        rec.stop_reason = platen_stop_reason(config.loading, rec);
+        if (!rec.stop_reason.empty())
+            loop.stop(rec.stop_reason);
+        else if (session.checkpoint_due(sim.step_count()))
+            session.write_checkpoint(sim, section());
+    });
+    session.poll_stop_request(loop, [&](double wall) {
+        session.progress().update(platen_progress(config.loading, rec), wall);
+    });
+    const LoopOutcome outcome = rec.stop_reason.empty() ? loop.run() : LoopOutcome{};
+    session.progress().finish();
     // At the end (the final state) or on a stop request (the state of this step).
-    write_checkpoint_now();
-    const double wall_seconds = rec.wall_seconds + seconds_since(session_start);
+    session.write_checkpoint(sim, section());
+    const double wall_seconds = rec.wall_seconds + session.wall_seconds();
 
     PlatenTestRun run;
     run.samples = rec.samples;
-    run.peak_index = rec.peak_index;
-    run.stop_reason = stop_signal != 0
+    run.peak_index = static_cast<std::size_t>(rec.peak.step);
+    run.stop_reason = outcome.interrupted()
                           ? fmt::format("interrupted by {} at step {}",
-                                        stop_signal_name(stop_signal), sim.step_count())
+                                        stop_signal_name(outcome.stop_signal), sim.step_count())
                           : rec.stop_reason;
     ScenarioResult& r = run.result;
-    r.stop_signal = stop_signal;
+    r.stop_signal = outcome.stop_signal;
     const PlatenSample& last = run.samples.back();
+    const PlatenSample& peak = run.samples[run.peak_index];
     double energy_tensile = 0.0, energy_shear = 0.0;
     for (const auto& c : sim.cracks())
         (c.mode == CrackMode::tensile ? energy_tensile : energy_shear) += c.energy;
-    r.summary["scenario"] = scenario_name(config.scenario);
-    r.summary["title"] = config.title;
-    r.summary["hfdem_version"] = version_string;
-    r.summary["particles"] = sim.particles().size();
-    r.summary["bonds"] = sim.bonds().size();
-    r.summary["porosity"] = rec.porosity;
-    r.summary["steps"] = sim.step_count();
-    r.summary["time_step_s"] = sim.time_step();
-    r.summary["stable_time_step_s"] = rec.stable_time_step;
-    r.summary["simulated_time_s"] = sim.time();
-    r.summary["wall_time_s"] = wall_seconds;
-    r.summary["threads"] = options.threads;
+    Summary s;
+    s.value("scenario", scenario_name(config.scenario));
+    s.value("title", config.title);
+    s.value("hfdem_version", version_string);
+    s.value("particles", sim.particles().size());
+    s.value("bonds", sim.bonds().size());
+    s.value("porosity", rec.porosity);
+    s.value("steps", sim.step_count());
+    s.quantity("time_step", sim.time_step(), unit::second);
+    s.quantity("stable_time_step", rec.stable_time_step, unit::second);
+    s.quantity("simulated_time", sim.time(), unit::second);
+    s.quantity("wall_time", wall_seconds, unit::second);
+    s.value("threads", options.threads);
     // Of this session: a resumed run counts the steps it did itself.
-    r.summary["particle_steps_per_s"] = static_cast<double>(sim.particles().size()) *
+    s.value("particle_steps_per_s", static_cast<double>(sim.particles().size()) *
                                         static_cast<double>(sim.step_count() - session_first_step) /
-                                        seconds_since(session_start);
-    r.summary["density_scaling"] = config.time.density_scaling;
-    r.summary["strain_rate_per_s"] = config.loading.strain_rate;
-    r.summary["peak_platen_force_n"] = run.samples[run.peak_index].platen_force;
-    r.summary["peak_axial_strain"] = run.samples[run.peak_index].axial_strain;
-    r.summary["final_axial_strain"] = last.axial_strain;
-    r.summary["cracks_tensile"] = last.cracks_tensile;
-    r.summary["cracks_shear"] = last.cracks_shear;
-    r.summary["crack_energy_tensile_j"] = energy_tensile;
-    r.summary["crack_energy_shear_j"] = energy_shear;
-    r.summary["neighbour_rebuilds"] = sim.neighbour_rebuilds();
-    r.summary["stop_reason"] = run.stop_reason;
-    r.summary["interrupted"] = stop_signal != 0;
+                                        session.wall_seconds());
+    s.value("density_scaling", config.time.density_scaling);
+    s.quantity("strain_rate", config.loading.strain_rate, unit::per_second);
+    s.quantity("peak_platen_force", peak.platen_force, unit::newton);
+    s.value("peak_axial_strain", peak.axial_strain);
+    s.value("final_axial_strain", last.axial_strain);
+    s.value("cracks_tensile", last.cracks_tensile);
+    s.value("cracks_shear", last.cracks_shear);
+    s.quantity("crack_energy_tensile", energy_tensile, unit::joule);
+    s.quantity("crack_energy_shear", energy_shear, unit::joule);
+    s.value("neighbour_rebuilds", sim.neighbour_rebuilds());
+    s.value("stop_reason", run.stop_reason);
+    s.value("interrupted", outcome.interrupted());
+    r.summary = std::move(s.json());
     r.timeseries_csv = timeseries_csv(run.samples);
     r.cracks = sim.cracks();
     r.particles = sim.particles();
@@ -346,13 +291,16 @@ ScenarioResult run_ucs(const CaseConfig& config, const RunOptions& options) {
     PlatenTestRun run = run_platen_test(config, options);
     const ElasticFit fit = fit_elastic(run.samples, run.peak_index, config.loading.elastic_fit_low,
                                        config.loading.elastic_fit_high);
-    auto& s = run.result.summary;
-    s["ucs_mpa"] = run.samples[run.peak_index].axial_stress / mpa;
-    s["young_modulus_gpa"] = fit.valid ? nlohmann::ordered_json(fit.young_modulus / gpa)
-                                       : nlohmann::ordered_json(nullptr);
-    s["poisson_ratio"] =
-        fit.valid ? nlohmann::ordered_json(fit.poisson_ratio) : nlohmann::ordered_json(nullptr);
-    s["elastic_fit_range"] = {config.loading.elastic_fit_low, config.loading.elastic_fit_high};
+    Summary s;
+    s.json() = std::move(run.result.summary);
+    s.quantity("ucs", run.samples[run.peak_index].axial_stress, unit::mpa);
+    s.quantity("young_modulus", fit.valid ? std::optional(fit.young_modulus) : std::nullopt,
+               unit::gpa);
+    s.value("poisson_ratio", fit.valid ? nlohmann::ordered_json(fit.poisson_ratio)
+                                       : nlohmann::ordered_json(nullptr));
+    s.value("elastic_fit_range", nlohmann::ordered_json::array({config.loading.elastic_fit_low,
+                                                                config.loading.elastic_fit_high}));
+    run.result.summary = std::move(s.json());
     return std::move(run.result);
 }
 
@@ -361,8 +309,11 @@ ScenarioResult run_brazilian(const CaseConfig& config, const RunOptions& options
     // sigma_t = 2 F_peak / (pi d t) (section 12)
     const double diameter = config.packing.shape.diameter;
     const double force = run.samples[run.peak_index].platen_force;
-    run.result.summary["tensile_strength_mpa"] =
-        2.0 * force / (pi * diameter * config.rock.thickness) / mpa;
+    Summary s;
+    s.json() = std::move(run.result.summary);
+    s.quantity("tensile_strength", 2.0 * force / (pi * diameter * config.rock.thickness),
+               unit::mpa);
+    run.result.summary = std::move(s.json());
     return std::move(run.result);
 }
 

@@ -1,10 +1,9 @@
 #pragma once
 
-#include "analysis/stress_map.hpp"
 #include "fracture/crack.hpp"
+#include "io/snapshot_files.hpp"
 #include "model/bonds.hpp"
 #include "model/particles.hpp"
-#include "scenarios/snapshot.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -23,15 +22,9 @@ struct ScenarioResult {
     Particles particles;
     Bonds bonds;
     double thickness = 1.0;
-    // ParaView snapshots, each written as snapshots/LABEL_{particles,bonds,cracks,
-    // domains}.vtp (empty parts left out) and listed in snapshots.pvd in time order.
-    std::vector<Snapshot> snapshots;
-    // Stress maps (E22), each written as `file` (stress_map_csv) in the run directory.
-    struct NamedStressMap {
-        std::string file;
-        StressMap map;
-    };
-    std::vector<NamedStressMap> stress_maps;
+    // The ParaView snapshots of the run (written as they were taken, into
+    // RunOptions::output_dir), listed in snapshots.pvd in time order.
+    std::vector<SnapshotEntry> snapshots;
     // The signal that stopped the run before its end (SIGINT, SIGTERM), 0 when it ran
     // to its end; the report is then partial and summary["interrupted"] is true.
     int stop_signal = 0;
@@ -44,10 +37,17 @@ struct RunOptions {
     std::filesystem::path checkpoint_file;
     // Continue from checkpoint_file instead of starting afresh.
     bool resume = false;
-    // Asked between bursts of steps (about every 0.1 s): 0 to go on, or the number of
-    // the signal that asks the run to stop (it then checkpoints and reports). Unset:
-    // never stop early.
+    // Asked every few hundred steps (RunSession::poll_stop_request): 0 to go on, or the
+    // number of the signal that asks the run to stop (it then checkpoints and reports).
+    // Unset: never stop early.
     std::function<int()> stop_signal;
+    // Where the files made during the run go as they are made (snapshots, stress maps):
+    // the run's output directory. Empty: they are not written.
+    std::filesystem::path output_dir;
 };
+
+// Writes summary.json, timeseries.csv, cracks.csv, particles.csv, bonds.csv and
+// snapshots.pvd (the snapshots' own files are written during the run), each atomically.
+void write_scenario_result(const std::filesystem::path& dir, const ScenarioResult& result);
 
 } // namespace hfdem

@@ -1,0 +1,216 @@
+#include "scenarios/hydrofrac_report.hpp"
+
+#include "core/constants.hpp"
+#include "hfdem/version.hpp"
+#include "io/summary.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <iterator>
+#include <numbers>
+
+namespace hfdem {
+
+std::string hydrofrac_timeseries_csv(const std::vector<HydrofracSample>& samples) {
+    std::string csv = "time_s,step,borehole_pressure_mpa,injected_volume_m3,"
+                      "wall_left_stress_mpa,wall_right_stress_mpa,wall_bottom_stress_mpa,"
+                      "wall_top_stress_mpa,cracks_tensile,cracks_shear,kinetic_energy_j,"
+                      "fluid_stored_m3,fluid_outflow_m3,fluid_balance_relative_error\n";
+    auto it = std::back_inserter(csv);
+    for (const HydrofracSample& s : samples)
+        fmt::format_to(it,
+                       "{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.9g},"
+                       "{:.9g},{:.3g}\n",
+                       s.time, s.step, s.borehole_pressure / mpa, s.injected,
+                       s.wall_stress[0] / mpa, s.wall_stress[1] / mpa, s.wall_stress[2] / mpa,
+                       s.wall_stress[3] / mpa, s.cracks_tensile, s.cracks_shear, s.kinetic_energy,
+                       s.fluid_stored, s.fluid_outflow, s.balance_relative_error);
+    return csv;
+}
+
+std::optional<double> fracture_azimuth(const CrackCatalogue& cracks) {
+    if (cracks.size() < 2)
+        return std::nullopt;
+    double mx = 0.0, my = 0.0;
+    for (const auto& c : cracks) {
+        mx += c.position.x;
+        my += c.position.y;
+    }
+    const double n = static_cast<double>(cracks.size());
+    mx /= n;
+    my /= n;
+    double sxx = 0.0, syy = 0.0, sxy = 0.0;
+    for (const auto& c : cracks) {
+        const double dx = c.position.x - mx, dy = c.position.y - my;
+        sxx += dx * dx;
+        syy += dy * dy;
+        sxy += dx * dy;
+    }
+    double angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy) * 180.0 / std::numbers::pi;
+    if (angle < 0.0)
+        angle += 180.0;
+    if (angle >= 180.0)
+        angle -= 180.0;
+    return angle;
+}
+
+namespace {
+
+// The keys every hydrofrac summary starts with.
+void common_keys(Summary& s, const CaseConfig& config, const Simulation& sim,
+                 const HydrofracRecorder& rec) {
+    s.value("scenario", scenario_name(config.scenario));
+    s.value("title", config.title);
+    s.value("hfdem_version", version_string);
+    s.value("particles", sim.particles().size());
+    s.value("bonds", sim.bonds().size());
+    s.value("porosity", rec.porosity);
+}
+
+void closing_keys(Summary& s, const Simulation& sim, const HydrofracRecorder& rec,
+                  const RunEnd& end) {
+    s.value("steps", sim.step_count());
+    s.quantity("time_step", sim.time_step(), unit::second);
+    s.quantity("stable_time_step", rec.stable_time_step, unit::second);
+    s.quantity("simulated_time", sim.time(), unit::second);
+    s.quantity("wall_time", end.wall_seconds, unit::second);
+    s.value("threads", end.threads);
+    s.value("interrupted", end.stop_signal != 0);
+    s.value("stop_reason", end.stop_reason);
+}
+
+ScenarioResult final_state(const Simulation& sim, const CaseConfig& config, Summary& s,
+                           const RunEnd& end) {
+    ScenarioResult r;
+    r.summary = std::move(s.json());
+    r.cracks = sim.cracks();
+    r.particles = sim.particles();
+    r.bonds = sim.bonds();
+    r.thickness = config.rock.thickness;
+    r.stop_signal = end.stop_signal;
+    return r;
+}
+
+} // namespace
+
+ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
+                                const HydrofracRecorder& rec, const RunEnd& end) {
+    const FluidCoupling& fluid = sim.fluid();
+    const FluidBalanceReport balance = fluid.balance_report();
+    std::int64_t tensile = 0, shear = 0;
+    double energy_tensile = 0.0, energy_shear = 0.0, length = 0.0;
+    for (const auto& c : sim.cracks()) {
+        if (c.mode == CrackMode::tensile) {
+            ++tensile;
+            energy_tensile += c.energy;
+        } else {
+            ++shear;
+            energy_shear += c.energy;
+        }
+        length += c.length;
+    }
+    const std::int64_t total = tensile + shear;
+    // The first crack after injection (spec section 10's initiation): its step and time
+    // are those at the start of the step in which the bond broke, its pressure the one
+    // of that step's fluid stage.
+    std::optional<Crack> first;
+    if (rec.first_crack.index)
+        first = sim.cracks()[*rec.first_crack.index];
+    std::optional<double> first_distance;
+    if (first) {
+        const Vec2 d = first->position - config.packing.shape.centre();
+        first_distance = std::sqrt(d.x * d.x + d.y * d.y);
+    }
+    const auto& front = rec.fluid_front;
+    const auto at_boundary = [&](double value) {
+        return front.step ? std::optional(value) : std::nullopt;
+    };
+    const CrackOpening& opening = rec.boundary_opening;
+
+    Summary s;
+    common_keys(s, config, sim, rec);
+    s.value("domains", fluid.network().domain_count());
+    s.value("channels", fluid.network().channels().size());
+    s.quantity("confinement_x", config.confinement.stress_x, unit::mpa);
+    s.quantity("confinement_y", config.confinement.stress_y, unit::mpa);
+    s.value("confinement_steps", rec.confinement.steps);
+    s.quantity("pressurizing_rate", config.injection.pressurizing_rate, unit::mpa_per_s);
+    s.quantity("borehole_volume", rec.borehole_volume, unit::m3);
+    s.quantity("injection_rate", rec.injection_rate, unit::m3_per_s);
+    s.value("injection_start_step", rec.injection_step);
+    s.quantity("injection_start_time", rec.injection_time, unit::second);
+    s.quantity("crack_initiation_pressure",
+               first ? std::optional(first->borehole_pressure) : std::nullopt, unit::mpa);
+    s.quantity("crack_initiation_time",
+               first ? std::optional(first->time - rec.injection_time) : std::nullopt,
+               unit::second);
+    s.quantity("first_crack_distance_from_centre", first_distance, unit::mm);
+    s.value("crack_initiation_step", first ? nlohmann::ordered_json(first->step) : nullptr);
+    s.quantity("breakdown_pressure", rec.peak.value, unit::mpa);
+    s.value("breakdown_step", rec.peak.step);
+    s.quantity("breakdown_time", rec.peak.time - rec.injection_time, unit::second);
+    s.quantity("final_borehole_pressure", fluid.borehole_pressure(), unit::mpa);
+    s.value("cracks_before_injection", rec.cracks_before);
+    s.value("cracks_tensile", tensile);
+    s.value("cracks_shear", shear);
+    s.value("tensile_percent",
+            total > 0 ? 100.0 * static_cast<double>(tensile) / static_cast<double>(total) : 0.0);
+    s.quantity("crack_energy_tensile", energy_tensile, unit::joule);
+    s.quantity("crack_energy_shear", energy_shear, unit::joule);
+    s.quantity("total_crack_length", length, unit::mm);
+    s.quantity("fracture_azimuth", fracture_azimuth(sim.cracks()), unit::degree);
+    // Spec section 10: the fluid front and the crack aperture when it reaches the outline.
+    s.value("fluid_at_boundary_step", front.step ? nlohmann::ordered_json(*front.step) : nullptr);
+    s.quantity("fluid_at_boundary_time", at_boundary(front.time - rec.injection_time),
+               unit::second);
+    s.quantity("fluid_at_boundary_borehole_pressure", at_boundary(front.borehole_pressure),
+               unit::mpa);
+    s.value("broken_pairs_at_boundary",
+            front.step ? nlohmann::ordered_json(opening.broken_pairs) : nullptr);
+    s.quantity("mean_crack_aperture_at_boundary",
+               front.step && opening.broken_pairs > 0 ? std::optional(opening.mean_opening)
+                                                      : std::nullopt,
+               unit::mm);
+    s.quantity("mean_crack_channel_aperture_at_boundary",
+               front.step && opening.channels > 0 ? std::optional(opening.mean_channel_aperture)
+                                                  : std::nullopt,
+               unit::mm);
+    s.quantity("saturated_area_before_injection", rec.saturated_area_before, unit::mm2);
+    s.quantity("saturated_area_at_initiation",
+               first ? std::optional(rec.initiation_saturated_area) : std::nullopt, unit::mm2);
+    s.quantity("kirsch_rms_error", rec.kirsch_rms_error, unit::mpa);
+    s.value("kirsch_values", rec.kirsch_values);
+    s.quantity("stress_map_spacing", config.output.stress_map_spacing, unit::mm);
+    auto snapshots = nlohmann::ordered_json::array();
+    for (const SnapshotEntry& snap : rec.snapshots)
+        snapshots.push_back({{"label", snap.label}, {"step", snap.step}, {"time_s", snap.time}});
+    s.value("snapshots", std::move(snapshots));
+    s.quantity("injected_volume", balance.injected, unit::m3);
+    s.quantity("fluid_stored_change", balance.stored_change, unit::m3);
+    s.quantity("fluid_outflow", balance.total_outflow, unit::m3);
+    s.value("fluid_balance_relative_error", balance.relative_error);
+    s.quantity("fluid_balance_residual", balance.residual, unit::m3);
+    s.value("fluid_scheme", fluid_scheme_name(fluid.parameters().solver.scheme));
+    s.quantity("viscosity", config.fluid.fluid.viscosity, unit::pa_s);
+    closing_keys(s, sim, rec, end);
+    ScenarioResult r = final_state(sim, config, s, end);
+    r.timeseries_csv = hydrofrac_timeseries_csv(rec.samples);
+    r.snapshots = rec.snapshots;
+    return r;
+}
+
+ScenarioResult confinement_partial_result(const CaseConfig& config, const Simulation& sim,
+                                          const HydrofracRecorder& rec, const RunEnd& end) {
+    Summary s;
+    common_keys(s, config, sim, rec);
+    s.value("phase", "confinement");
+    s.quantity("confinement_x", config.confinement.stress_x, unit::mpa);
+    s.quantity("confinement_y", config.confinement.stress_y, unit::mpa);
+    s.value("confinement_steps", rec.confinement.steps);
+    closing_keys(s, sim, rec, end);
+    ScenarioResult r = final_state(sim, config, s, end);
+    r.timeseries_csv = hydrofrac_timeseries_csv({});
+    return r;
+}
+
+} // namespace hfdem
