@@ -132,6 +132,11 @@ bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds, 
     }
     if (unchanged_list && flips == 0)
         return false; // the same records with the same flags: the same pairs
+    list_adjoining_pairs(bonds, contacts);
+    return pairs_ != network_pairs_;
+}
+
+void FluidCoupling::list_adjoining_pairs(const Bonds& bonds, const Contacts& contacts) {
     pairs_.clear();
     sources_.clear();
     for (std::size_t k = 0; k < bonds.size(); ++k)
@@ -144,7 +149,6 @@ bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds, 
             pairs_.emplace_back(contacts[k].i, contacts[k].j);
             sources_.push_back({static_cast<std::int32_t>(k), true});
         }
-    return pairs_ != network_pairs_;
 }
 
 void FluidCoupling::rebuild_network(std::span<const Vec2> position,
@@ -529,7 +533,8 @@ FluidState FluidCoupling::state() const {
 }
 
 void FluidCoupling::restore(const FluidParameters& parameters, const FluidState& state,
-                            const Particles& particles, const Bonds& bonds, double thickness) {
+                            const Particles& particles, const Bonds& bonds,
+                            const Contacts& contacts, double thickness) {
     enabled_ = state.enabled;
     if (!enabled_)
         return;
@@ -542,6 +547,10 @@ void FluidCoupling::restore(const FluidParameters& parameters, const FluidState&
     borehole_ring_ = state.borehole_ring;
     pairs_ = state.network_pairs;
     rebuild_network(state.network_position, particles.radius);
+    // The channels' records as the last adjacency pass listed them (from the adjoining
+    // flags), so that the apertures can be evaluated before the next step.
+    list_adjoining_pairs(bonds, contacts);
+    pairs_ = state.network_pairs;
     if (static_cast<std::size_t>(network_.domain_count()) != state.inventory.size())
         throw std::invalid_argument(
             fmt::format("fluid state: {} domains in the inventory, the network has {}",

@@ -147,7 +147,8 @@ class FluidCoupling {
     FluidState state() const;
     // Continues from a state() taken with the same records (bonds, contacts) in place.
     void restore(const FluidParameters& parameters, const FluidState& state,
-                 const Particles& particles, const Bonds& bonds, double thickness);
+                 const Particles& particles, const Bonds& bonds, const Contacts& contacts,
+                 double thickness);
     // The bonds broken in this step (before step()): the adjacency pass visits only
     // broken bonds and contacts while the contact list stays the same.
     void note_broken_bonds(std::span<const std::int32_t> bonds);
@@ -160,6 +161,8 @@ class FluidCoupling {
     void list_broken_bonds(const Bonds& bonds);
     bool collect_adjoining(const Particles& particles, Bonds& bonds, Contacts& contacts,
                            bool unchanged_list = false);
+    // pairs_ and sources_ from the records' adjoining flags, bonds first, in record order.
+    void list_adjoining_pairs(const Bonds& bonds, const Contacts& contacts);
     void rebuild_network(std::span<const Vec2> position, std::span<const double> radius);
     void change_topology(const Particles& particles);
     void set_solver_topology(std::span<const double> radius);

@@ -61,6 +61,7 @@ std::string encode_checkpoint(const Checkpoint& checkpoint) {
     std::string payload;
     BinaryWriter p(payload);
     p.text(checkpoint.hfdem_version);
+    p.f64(checkpoint.wall_seconds);
     put_simulation_state(p, checkpoint.simulation);
     p.text(checkpoint.scenario.name);
     p.u32(checkpoint.scenario.version);
@@ -131,6 +132,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, std::uint64_t expected_fing
         BinaryReader r(
             bytes.substr(checkpoint_header_size, static_cast<std::size_t>(payload_size)));
         checkpoint.hfdem_version = r.text("version length");
+        checkpoint.wall_seconds = r.f64();
         checkpoint.simulation = get_simulation_state(r);
         checkpoint.scenario.name = r.text("scenario section name length");
         checkpoint.scenario.version = r.u32();

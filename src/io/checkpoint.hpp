@@ -9,8 +9,8 @@
 //       12     4  reserved, 0
 //       16     8  fingerprint of the case's physics (case_fingerprint)
 //       24     8  payload size P in bytes
-//       32     P  payload: hfdem version, SimulationState (fluid included), the
-//                 scenario's section (name, version, bytes: opaque to io)
+//       32     P  payload: hfdem version, wall seconds so far, SimulationState (fluid
+//                 included), the scenario's section (name, version, bytes: opaque to io)
 //   32 + P     8  FNV-1a 64 of bytes [0, 32 + P)
 //
 // All numbers are little-endian; doubles are stored as their IEEE-754 bits, so a
@@ -52,6 +52,7 @@ struct ScenarioSection {
 struct Checkpoint {
     std::uint64_t case_fingerprint = 0;
     std::string hfdem_version; // of the program that wrote it
+    double wall_seconds = 0.0; // of the run's sessions up to this checkpoint
     SimulationState simulation;
     ScenarioSection scenario;
 };

@@ -116,9 +116,7 @@ LoopOutcome confine(Simulation& sim, const CaseConfig& config, HydrofracRecorder
     schedule_confinement(loop, sim, config.confinement, rec.confinement);
     loop.after_step(every_steps(config.output.interval_steps), [&] {
         if (session.checkpoint_due(sim.step_count()))
-            session.write_checkpoint(
-                sim,
-                hydrofrac_section(rec, sim.state(), rec.wall_seconds + session.wall_seconds()));
+            session.write_checkpoint(sim, hydrofrac_section(rec, sim.state()));
     });
     session.poll_stop_request(loop, [&](double wall) {
         ProgressStatus st;
@@ -234,8 +232,7 @@ void end_interval(Simulation& sim, const CaseConfig& config, HydrofracRecorder& 
     if (!rec.stop_reason.empty())
         loop.stop(rec.stop_reason);
     else if (session.checkpoint_due(sim.step_count()))
-        session.write_checkpoint(
-            sim, hydrofrac_section(rec, sim.state(), rec.wall_seconds + session.wall_seconds()));
+        session.write_checkpoint(sim, hydrofrac_section(rec, sim.state()));
 }
 
 ProgressStatus injection_progress(const Simulation& sim, const CaseConfig& config,
@@ -289,8 +286,7 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     session.set_health_limits(platen_health_limits(sim));
     const RunFiles files{config, options, rec};
     const auto checkpoint_now = [&] {
-        session.write_checkpoint(
-            sim, hydrofrac_section(rec, sim.state(), rec.wall_seconds + session.wall_seconds()));
+        session.write_checkpoint(sim, hydrofrac_section(rec, sim.state()));
     };
     RunEnd end;
     end.threads = options.threads;
@@ -336,7 +332,7 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
                        report.peak.step),
             "breakdown");
     report_files.snapshot(sim, "final");
-    end.wall_seconds = report.wall_seconds + session.wall_seconds();
+    end.wall_seconds = session.total_wall_seconds();
     return hydrofrac_result(config, sim, report, end);
 }
 

@@ -12,7 +12,7 @@ namespace hfdem {
 // the codec and hydrofrac_section_version follow.
 static_assert(aggregate_field_count<HydrofracSample>() == 11 && sizeof(HydrofracSample) == 112,
               "HydrofracSample changed: update the hydrofrac section's codec and version");
-static_assert(aggregate_field_count<HydrofracRecorder>() == 27,
+static_assert(aggregate_field_count<HydrofracRecorder>() == 26,
               "HydrofracRecorder changed: update the hydrofrac section's codec and version");
 static_assert(aggregate_field_count<CrackNearEdge>() == 5 &&
                   aggregate_field_count<FirstCrack>() == 2 &&
@@ -58,8 +58,7 @@ SimulationState get_state(BinaryReader& r, const SimulationState& current) {
     return r.boolean() ? current : get_simulation_state(r);
 }
 
-void put(BinaryWriter& w, const HydrofracRecorder& h, const SimulationState& current,
-         double wall_seconds) {
+void put(BinaryWriter& w, const HydrofracRecorder& h, const SimulationState& current) {
     w.u8(static_cast<std::uint8_t>(h.phase));
     w.f64(h.porosity);
     w.f64(h.stable_time_step);
@@ -99,7 +98,6 @@ void put(BinaryWriter& w, const HydrofracRecorder& h, const SimulationState& cur
     put_state(w, h.peak_state, h.peak_in_interval);
     w.boolean(h.peak_in_interval);
     w.list(h.snapshots, [&](const SnapshotEntry& e) { put(w, e); });
-    w.f64(wall_seconds);
 }
 
 HydrofracRecorder get_recorder(BinaryReader& r, const SimulationState& current) {
@@ -148,7 +146,6 @@ HydrofracRecorder get_recorder(BinaryReader& r, const SimulationState& current) 
     if (peak_state_is_interval)
         h.peak_state = h.interval_state;
     r.list(h.snapshots, 25, "snapshot count", [&] { return get_snapshot_entry(r); });
-    h.wall_seconds = r.f64();
     return h;
 }
 
@@ -170,11 +167,11 @@ void check(const HydrofracRecorder& h, const SimulationState& current) {
 
 } // namespace
 
-ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder, const SimulationState& current,
-                                  double wall_seconds) {
+ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder,
+                                  const SimulationState& current) {
     ScenarioSection section{std::string(hydrofrac_section_name), hydrofrac_section_version, {}};
     BinaryWriter w(section.bytes);
-    put(w, recorder, current, wall_seconds);
+    put(w, recorder, current);
     return section;
 }
 

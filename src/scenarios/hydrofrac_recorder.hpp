@@ -75,17 +75,15 @@ struct HydrofracRecorder {
     bool peak_in_interval = false; // the peak moved during the current interval
 
     std::vector<SnapshotEntry> snapshots; // written so far
-    double wall_seconds = 0.0;            // spent in earlier sessions of a resumed run
 };
 
 inline constexpr std::string_view hydrofrac_section_name = "hydrofrac";
 inline constexpr std::uint32_t hydrofrac_section_version = 1;
 
-// The section of a checkpoint taken at the state `current`, `wall_seconds` of all
-// sessions so far: a saved state equal to `current` (the interval's start, at the end of
-// an interval) is not written twice.
-ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder, const SimulationState& current,
-                                  double wall_seconds);
+// The section of a checkpoint taken at the state `current`: a saved state equal to it
+// (the interval's start, at the end of an interval) is not written twice.
+ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder,
+                                  const SimulationState& current);
 // The recorder of a checkpoint (its section, and its engine state for the states that
 // were not written twice); CheckpointError naming `file_name` when it is not a hydrofrac
 // run's or is malformed.

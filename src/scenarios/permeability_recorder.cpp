@@ -16,7 +16,7 @@ static_assert(aggregate_field_count<SteadyPhaseState>() == 7 &&
                   aggregate_field_count<KineticSettling>() == 4 &&
                   aggregate_field_count<FlowGeometry>() == 4,
               "a phase's state changed: update the permeability section's codec and version");
-static_assert(aggregate_field_count<PermeabilityRecorder>() == 16,
+static_assert(aggregate_field_count<PermeabilityRecorder>() == 15,
               "PermeabilityRecorder changed: update the permeability section's codec and version");
 
 namespace {
@@ -57,7 +57,7 @@ SteadyPhaseState get_steady_phase(BinaryReader& r) {
 
 } // namespace
 
-ScenarioSection permeability_section(const PermeabilityRecorder& p, double wall_seconds) {
+ScenarioSection permeability_section(const PermeabilityRecorder& p) {
     ScenarioSection section{
         std::string(permeability_section_name), permeability_section_version, {}};
     BinaryWriter w(section.bytes);
@@ -81,7 +81,6 @@ ScenarioSection permeability_section(const PermeabilityRecorder& p, double wall_
     w.boolean(p.skeleton_settled);
     put(w, p.settled);
     w.list(p.snapshots, [&](const SnapshotEntry& e) { put(w, e); });
-    w.f64(wall_seconds);
     return section;
 }
 
@@ -112,7 +111,6 @@ PermeabilityRecorder read_permeability_section(const Checkpoint& checkpoint,
             p.skeleton_settled = r.boolean();
             p.settled = get_steady_phase(r);
             r.list(p.snapshots, 25, "snapshot count", [&] { return get_snapshot_entry(r); });
-            p.wall_seconds = r.f64();
             return p;
         });
 }

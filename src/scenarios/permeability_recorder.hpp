@@ -66,13 +66,12 @@ struct PermeabilityRecorder {
     bool skeleton_settled = false;
     SteadyPhaseState settled; // phase 3, after the skeleton settled
     std::vector<SnapshotEntry> snapshots;
-    double wall_seconds = 0.0;
 };
 
 inline constexpr std::string_view permeability_section_name = "permeability";
 inline constexpr std::uint32_t permeability_section_version = 1;
 
-ScenarioSection permeability_section(const PermeabilityRecorder& recorder, double wall_seconds);
+ScenarioSection permeability_section(const PermeabilityRecorder& recorder);
 PermeabilityRecorder read_permeability_section(const Checkpoint& checkpoint,
                                                const std::string& file_name);
 

@@ -64,10 +64,7 @@ class PermeabilityRun {
         : config_(config), perm_(config.permeability), options_(options), session_(session),
           sim_(sim), rec_(rec) {}
 
-    void checkpoint() {
-        session_.write_checkpoint(
-            sim_, permeability_section(rec_, rec_.wall_seconds + session_.wall_seconds()));
-    }
+    void checkpoint() { session_.write_checkpoint(sim_, permeability_section(rec_)); }
     void say(const std::string& line) { session_.progress().message(line); }
     void snapshot(std::string label) {
         rec_.snapshots.push_back(write_snapshot_files(
@@ -232,8 +229,8 @@ ScenarioResult permeability_result(const CaseConfig& config, Simulation& sim,
                                    const std::string& stop_reason, int stop_signal,
                                    double wall_seconds, int threads) {
     FluidCoupling& fluid = sim.fluid();
-    // The permeability of the last steady phase: phase 3 once it ran, else phase 1.
-    const bool settled_phase = rec.phase >= PermeabilityPhase::settled;
+    // The permeability of the last steady phase: phase 3 once it started, else phase 1.
+    const bool settled_phase = rec.settled.dt > 0.0;
     const SteadyPhaseState& last = settled_phase ? rec.settled : rec.frozen;
     const FluidBalanceReport balance = fluid.balance_report();
     const auto& sides = config.fluid.boundaries;
@@ -339,7 +336,7 @@ ScenarioResult run_permeability(const CaseConfig& config, const RunOptions& opti
         s.value("phase", "confinement");
         s.value("confinement_steps", rec.confinement.steps);
         s.value("steps", sim.step_count());
-        s.quantity("wall_time", rec.wall_seconds + session.wall_seconds(), unit::second);
+        s.quantity("wall_time", session.total_wall_seconds(), unit::second);
         s.value("interrupted", true);
         s.value("stop_reason", "interrupted");
         r.summary = std::move(s.json());
@@ -347,8 +344,7 @@ ScenarioResult run_permeability(const CaseConfig& config, const RunOptions& opti
         r.stop_signal = outcome.stop_signal;
         return r;
     }
-    const SteadyPhaseState& last =
-        rec.phase >= PermeabilityPhase::settled ? rec.settled : rec.frozen;
+    const SteadyPhaseState& last = rec.settled.dt > 0.0 ? rec.settled : rec.frozen;
     const std::string stop_reason =
         outcome.interrupted() ? "interrupted" : (last.steady ? "steady" : "not steady");
     if (!outcome.interrupted()) {
@@ -357,7 +353,7 @@ ScenarioResult run_permeability(const CaseConfig& config, const RunOptions& opti
                             run.phase_permeability(last), last.inflow, last.outflow));
     }
     return permeability_result(config, sim, rec, run, stop_reason, outcome.stop_signal,
-                               rec.wall_seconds + session.wall_seconds(), options.threads);
+                               session.total_wall_seconds(), options.threads);
 }
 
 } // namespace hfdem

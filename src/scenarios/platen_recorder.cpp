@@ -43,7 +43,6 @@ void put_recorder(BinaryWriter& w, const PlatenRecorder& p) {
     w.i64(p.peak.step);
     w.f64(p.peak.time);
     w.text(p.stop_reason);
-    w.f64(p.wall_seconds);
 }
 PlatenRecorder get_recorder(BinaryReader& r) {
     PlatenRecorder p;
@@ -59,7 +58,6 @@ PlatenRecorder get_recorder(BinaryReader& r) {
     p.peak.step = r.i64();
     p.peak.time = r.f64();
     p.stop_reason = r.text("stop-reason length");
-    p.wall_seconds = r.f64();
     return p;
 }
 
@@ -80,7 +78,7 @@ void check(const PlatenRecorder& p, std::size_t particles) {
 
 static_assert(aggregate_field_count<PlatenSample>() == 10 && sizeof(PlatenSample) == 80,
               "PlatenSample changed: update the checkpoint codec and version");
-static_assert(aggregate_field_count<PlatenRecorder>() == 11,
+static_assert(aggregate_field_count<PlatenRecorder>() == 10,
               "PlatenRecorder changed: update the checkpoint codec and version");
 
 static_assert(aggregate_field_count<PeakTracker>() == 3 && sizeof(PeakTracker) == 24,

@@ -39,7 +39,6 @@ struct PlatenRecorder {
     std::vector<PlatenSample> samples; // the time series so far, one per output interval
     PeakTracker peak;                  // of the axial stress; its step is the sample index
     std::string stop_reason;           // empty while the test runs
-    double wall_seconds = 0.0;         // spent in earlier sessions of a resumed run
 };
 
 inline constexpr std::string_view platen_section_name = "platen";

@@ -205,12 +205,6 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
     if (rec.samples.empty())
         rec.samples.push_back(take_sample(sim, rec, gauge, thickness));
     const std::int64_t session_first_step = sim.step_count();
-    // The checkpoint's section: the recorder with the wall time of this session so far.
-    const auto section = [&] {
-        PlatenRecorder saved = rec;
-        saved.wall_seconds += session.wall_seconds();
-        return platen_section(saved);
-    };
 
     // A sample every output interval; after its health check, the stop test, else a
     // periodic checkpoint when one is due (so a checkpoint holds a state that passed it).
@@ -224,7 +218,7 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
         if (!rec.stop_reason.empty())
             loop.stop(rec.stop_reason);
         else if (session.checkpoint_due(sim.step_count()))
-            session.write_checkpoint(sim, section());
+            session.write_checkpoint(sim, platen_section(rec));
     });
     session.poll_stop_request(loop, [&](double wall) {
         session.progress().update(platen_progress(config.loading, rec), wall);
@@ -232,8 +226,8 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
     const LoopOutcome outcome = rec.stop_reason.empty() ? loop.run() : LoopOutcome{};
     session.progress().finish();
     // At the end (the final state) or on a stop request (the state of this step).
-    session.write_checkpoint(sim, section());
-    const double wall_seconds = rec.wall_seconds + session.wall_seconds();
+    session.write_checkpoint(sim, platen_section(rec));
+    const double wall_seconds = session.total_wall_seconds();
 
     PlatenTestRun run;
     run.samples = rec.samples;

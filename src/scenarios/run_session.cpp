@@ -35,6 +35,7 @@ Checkpoint RunSession::read_checkpoint(std::unique_ptr<Simulation>& restored) {
             fmt::format("checkpoint {} refused: {}", options_.checkpoint_file.string(), e.what()));
     }
     last_checkpoint_step_ = restored->step_count();
+    earlier_wall_seconds_ = checkpoint.wall_seconds;
     if (checkpoint.hfdem_version != version_string)
         std::cerr << fmt::format("hfdem: warning: the checkpoint was written by hfdem {}, this is "
                                  "hfdem {}; the results may differ from those of an "
@@ -60,6 +61,7 @@ void RunSession::write_checkpoint(const Simulation& simulation, ScenarioSection 
     Checkpoint checkpoint;
     checkpoint.case_fingerprint = fingerprint_;
     checkpoint.hfdem_version = version_string;
+    checkpoint.wall_seconds = total_wall_seconds();
     checkpoint.simulation = simulation.state();
     checkpoint.scenario = std::move(section);
     hfdem::write_checkpoint(options_.checkpoint_file, checkpoint);

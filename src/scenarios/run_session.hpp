@@ -32,9 +32,11 @@ class RunSession {
 
     const RunOptions& options() const { return options_; }
     bool resuming() const { return options_.resume; }
-    ProgressLine& progress() { return progress_; }
-    // Wall seconds of this session so far.
+    ProgressLine& progress() { return progress_; } // Wall seconds of this session so far.
     double wall_seconds() const;
+    // Wall seconds of the whole run: the earlier sessions' (from the checkpoint resumed
+    // from; the time after its last checkpoint is lost with a killed session) and this.
+    double total_wall_seconds() const { return earlier_wall_seconds_ + wall_seconds(); }
 
     // On --resume: the checkpoint of options().checkpoint_file, checked against the case
     // (CheckpointError otherwise), with a warning when another hfdem wrote it and a
@@ -67,6 +69,7 @@ class RunSession {
     std::chrono::steady_clock::time_point start_;
     std::chrono::steady_clock::time_point last_checkpoint_time_;
     std::int64_t last_checkpoint_step_ = 0; // or the step the session resumed at
+    double earlier_wall_seconds_ = 0.0;
     ProgressLine progress_;
     HealthLimits limits_;
 };

@@ -122,7 +122,8 @@ void Simulation::restore(const SimulationState& s, const FluidParameters* fluid)
     // has been replaced yet.
     FluidCoupling restored_fluid;
     if (s.fluid.enabled)
-        restored_fluid.restore(*fluid, s.fluid, s.particles, s.bonds, parameters_.rock.thickness);
+        restored_fluid.restore(*fluid, s.fluid, s.particles, s.bonds, s.contacts,
+                               parameters_.rock.thickness);
 
     particles_ = s.particles;
     walls_ = s.walls;

@@ -2,6 +2,7 @@
 // exact round trips, and every damaged or foreign file refused with its reason.
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
+#include "scenarios/platen_recorder.hpp"
 #include "simulation/simulation.hpp"
 
 #include <bit>
@@ -43,18 +44,16 @@ Simulation small_simulation() {
     return sim;
 }
 
-Checkpoint checkpoint_of(const Simulation& sim) {
-    Checkpoint c;
-    c.case_fingerprint = 0x0123456789abcdefull;
-    c.hfdem_version = "test";
-    c.simulation = sim.state();
-    c.recorder.height0 = 4e-3;
-    c.recorder.width0 = 4e-3;
-    c.recorder.loaded_width = 6e-3;
-    c.recorder.gauge_left = {0, 3};
-    c.recorder.gauge_right = {2, 5};
-    c.recorder.porosity = 0.2;
-    c.recorder.stable_time_step = 1e-8;
+// A platen test's recorder with awkward values (signed zero, denormal, infinity).
+PlatenRecorder recorder_of() {
+    PlatenRecorder recorder;
+    recorder.height0 = 4e-3;
+    recorder.width0 = 4e-3;
+    recorder.loaded_width = 6e-3;
+    recorder.gauge_left = {0, 3};
+    recorder.gauge_right = {2, 5};
+    recorder.porosity = 0.2;
+    recorder.stable_time_step = 1e-8;
     PlatenSample s;
     s.step = 10;
     s.time = 1e-7;
@@ -66,11 +65,21 @@ Checkpoint checkpoint_of(const Simulation& sim) {
     s.cracks_shear = -1;
     s.kinetic_energy = std::numeric_limits<double>::infinity();
     s.intact_bonds = 7;
-    c.recorder.samples = {PlatenSample{}, s};
-    c.recorder.peak_index = 1;
-    c.recorder.peak_stress = 2.5e6;
-    c.recorder.stop_reason = "stress fell";
-    c.recorder.wall_seconds = 12.5;
+    recorder.samples = {PlatenSample{}, s};
+    recorder.peak = {2.5e6, 1, 1e-7};
+    recorder.stop_reason = "stress fell";
+    return recorder;
+}
+
+// The checkpoint of `sim` with a platen test's section (io carries it, opaque).
+Checkpoint checkpoint_of(const Simulation& sim) {
+    Checkpoint c;
+    c.case_fingerprint = 0x0123456789abcdefull;
+    c.hfdem_version = "test";
+    c.wall_seconds = 12.5;
+    c.simulation = sim.state();
+    const PlatenRecorder recorder = recorder_of();
+    c.scenario = platen_section(recorder);
     return c;
 }
 
@@ -240,17 +249,22 @@ TEST(CheckpointFormat, RoundTripIsExact) {
     EXPECT_EQ(b.wall_position_at_rebuild, a.wall_position_at_rebuild);
     EXPECT_EQ(b.bond_forces.size(), a.bond_forces.size());
 
-    const PlatenRecorder& r = back.recorder;
-    EXPECT_EQ(r.gauge_left, original.recorder.gauge_left);
-    EXPECT_EQ(r.gauge_right, original.recorder.gauge_right);
+    // The scenario's section is carried byte for byte; the platen recorder reads it back.
+    EXPECT_EQ(back.scenario.name, "platen");
+    EXPECT_EQ(back.scenario.bytes, original.scenario.bytes);
+    const PlatenRecorder r = read_platen_section(back.scenario, b.particles.size(), file);
+    const PlatenRecorder expected = recorder_of();
+    EXPECT_EQ(r.gauge_left, expected.gauge_left);
+    EXPECT_EQ(r.gauge_right, expected.gauge_right);
     ASSERT_EQ(r.samples.size(), 2u);
     EXPECT_TRUE(std::signbit(r.samples[1].lateral_strain));
     EXPECT_EQ(r.samples[1].axial_stress, std::numeric_limits<double>::denorm_min());
     EXPECT_EQ(r.samples[1].kinetic_energy, std::numeric_limits<double>::infinity());
     EXPECT_EQ(r.samples[1].cracks_shear, -1);
-    EXPECT_EQ(r.peak_index, 1u);
+    EXPECT_EQ(r.peak.step, 1);
+    EXPECT_EQ(r.peak.value, 2.5e6);
     EXPECT_EQ(r.stop_reason, "stress fell");
-    EXPECT_EQ(r.wall_seconds, 12.5);
+    EXPECT_EQ(back.wall_seconds, 12.5);
 }
 
 // Every byte of the header and of the checksum, and every 5th of the payload (FNV-1a
@@ -454,9 +468,44 @@ TEST(CheckpointFormat, NamesTheReasonOfEachRefusal) {
     odd.simulation.walls[WallSide::left].control = static_cast<WallControl>(7);
     EXPECT_NE(refusal(encode_checkpoint(odd)).find("malformed payload: wall control 7"),
               std::string::npos);
-    Checkpoint bad_peak = checkpoint_of(sim);
-    bad_peak.recorder.peak_index = 5;
-    EXPECT_NE(refusal(encode_checkpoint(bad_peak)).find("peak sample 5"), std::string::npos);
+}
+
+// The scenario's section: io only carries it; the recorder that reads it refuses one that
+// is not its own, of another version, malformed or with bytes left over, naming the file.
+TEST(CheckpointFormat, ScenarioSectionIsCheckedByItsReader) {
+    const auto refusal_of = [](const ScenarioSection& section) -> std::string {
+        try {
+            (void)read_platen_section(section, 7, file);
+        } catch (const CheckpointError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    PlatenRecorder bad = recorder_of();
+    bad.peak.step = 5;
+    EXPECT_NE(refusal_of(platen_section(bad)).find("peak sample 5"), std::string::npos);
+    EXPECT_NE(refusal_of(platen_section(recorder_of())).find(""), std::string::npos);
+    EXPECT_EQ(refusal_of(platen_section(recorder_of())), "");
+    ScenarioSection other = platen_section(recorder_of());
+    other.name = "hydrofrac";
+    EXPECT_NE(refusal_of(other).find("checkpoint dir/checkpoint.bin refused: it holds the state "
+                                     "of a hydrofrac run, not of a platen run"),
+              std::string::npos)
+        << refusal_of(other);
+    ScenarioSection newer = platen_section(recorder_of());
+    newer.version += 1;
+    EXPECT_NE(refusal_of(newer).find("platen section is version 2"), std::string::npos);
+    ScenarioSection longer = platen_section(recorder_of());
+    longer.bytes += "x";
+    EXPECT_NE(refusal_of(longer).find("1 bytes of the platen section are left over"),
+              std::string::npos);
+    ScenarioSection shorter = platen_section(recorder_of());
+    shorter.bytes.pop_back();
+    EXPECT_NE(refusal_of(shorter).find("malformed platen section"), std::string::npos);
+    PlatenRecorder gauge = recorder_of();
+    gauge.gauge_left = {0, 9};
+    EXPECT_NE(refusal_of(platen_section(gauge)).find("lateral gauge names particle 9 of 7"),
+              std::string::npos);
 }
 
 TEST(CaseFingerprint, ChangesWithThePhysicsOnly) {

@@ -91,7 +91,7 @@ nlohmann::ordered_json untimed_summary(const fs::path& dir, bool drop_threads = 
 // The final checkpoint without the wall time it carries: the whole state, bit for bit.
 std::string untimed_checkpoint(const fs::path& dir, const CaseConfig& config) {
     Checkpoint c = read_checkpoint(dir / checkpoint_file_name, case_fingerprint(config));
-    c.recorder.wall_seconds = 0.0;
+    c.wall_seconds = 0.0;
     return encode_checkpoint(c);
 }
 
@@ -302,11 +302,12 @@ TEST(CheckpointRefusal, OtherFormatVersionIsRefused) {
     other[8] = static_cast<char>(other[8] + 1);
     write(run.out / checkpoint_file_name, other);
     expect_refused(run.resume(), run.out / checkpoint_file_name, "format version");
-    // A checkpoint of format 1 (before the fluid stage) cannot be resumed.
+    // A checkpoint of format 1 (before the fluid stage and the scenario section) cannot be
+    // resumed.
     other[8] = 1;
     write(run.out / checkpoint_file_name, other);
     expect_refused(run.resume(), run.out / checkpoint_file_name,
-                   "format version 1, but this hfdem reads version 2: it was written by an older "
+                   "format version 1, but this hfdem reads version 3: it was written by an older "
                    "hfdem, whose state this one cannot resume");
 }
 
