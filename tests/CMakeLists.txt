@@ -20,3 +20,14 @@ if(VALIDATION_TEST_SOURCES)
   add_dependencies(hfdem_validation_tests hfdem)
   gtest_discover_tests(hfdem_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
 endif()
+
+# Tier "regression": the current code against stored reference outputs (force laws, a
+# coupled step, the quickstart), compared exactly; tests/regression/README.md says how
+# to regenerate the references.
+file(GLOB REGRESSION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
+add_executable(hfdem_regression_tests ${REGRESSION_TEST_SOURCES})
+target_link_libraries(hfdem_regression_tests PRIVATE hfdem_lib GTest::gtest_main)
+target_compile_definitions(hfdem_regression_tests PRIVATE HFDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                          HFDEM_BINARY="$<TARGET_FILE:hfdem>")
+add_dependencies(hfdem_regression_tests hfdem)
+gtest_discover_tests(hfdem_regression_tests PROPERTIES LABELS regression DISCOVERY_TIMEOUT 60)
