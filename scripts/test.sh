@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# Builds hfdem and runs the test suite: the Release build (unit + validation tiers),
-# the AddressSanitizer + UBSan build of the unit tier, and a bounded run of the
-# case-loader fuzzer.
+# Builds hfdem and runs the test suite: the Release build (unit + validation +
+# regression tiers), the AddressSanitizer + UBSan build of the unit tier, and a bounded
+# run of the case-loader fuzzer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OMP_WAIT_POLICY=PASSIVE # tests run side by side on few cores: idle threads must sleep, not spin
 jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
-ctest --test-dir build --output-on-failure -j "$jobs" -L 'unit|validation'
+ctest --test-dir build --output-on-failure -j "$jobs" -L 'unit|validation|regression'
 # The benchmarks for a few steps each: a smoke test (no timing is checked).
 bench/run --smoke
 bench/peers/run --smoke >/dev/null # the peer comparison's script, hfdem's part only
