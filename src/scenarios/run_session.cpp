@@ -41,10 +41,10 @@ Checkpoint RunSession::read_checkpoint(std::unique_ptr<Simulation>& restored) {
                                  "hfdem {}; the results may differ from those of an "
                                  "uninterrupted run\n",
                                  checkpoint.hfdem_version, version_string);
-    if (!options_.quiet)
-        std::cerr << fmt::format("[{}] resuming from {} at step {} (t = {:.6g} s)\n", scenario_,
-                                 options_.checkpoint_file.string(), restored->step_count(),
-                                 restored->time());
+    // Said even when quiet (it is not progress): a batch's log shows that the case went on.
+    std::cerr << fmt::format("[{}] resuming from {} at step {} (t = {:.6g} s)\n", scenario_,
+                             options_.checkpoint_file.string(), restored->step_count(),
+                             restored->time());
     return checkpoint;
 }
 
