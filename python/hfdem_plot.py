@@ -548,8 +548,8 @@ def figure_crack_position(context):
         )
     if start is not None:
         axes.axvline(0.0, color="0.4", linewidth=0.8, linestyle=":", label="injection starts")
-        initiation = summary_number(summary, "crack_initiation_time_s")
-        breakdown = summary_number(summary, "breakdown_time_s")
+        initiation = summary_number(summary, "crack_initiation_time_since_injection_s")
+        breakdown = summary_number(summary, "breakdown_time_since_injection_s")
         if initiation is not None:
             axes.axvline(initiation * 1e3, color="tab:orange", linewidth=1.0, linestyle="--",
                          label="crack initiation")
@@ -583,14 +583,14 @@ def figure_borehole_pressure(context):
     figure = new_figure(summary, 7.0, 4.8)
     axes = figure.add_subplot()
     axes.plot(time_ms, pressure, color="black", linewidth=1.2, label="borehole pressure")
-    initiation_t = summary_number(summary, "crack_initiation_time_s")
+    initiation_t = summary_number(summary, "crack_initiation_time_since_injection_s")
     initiation_p = summary_number(summary, "crack_initiation_pressure_mpa")
     if initiation_t is not None and initiation_p is not None:
         axes.plot(initiation_t * 1e3, initiation_p, marker="o", markersize=8, linestyle="none",
                   markerfacecolor="tab:orange", markeredgecolor="black",
                   label="crack initiation: {:.2f} MPa at {:.3g} ms".format(initiation_p,
                                                                          initiation_t * 1e3))
-    breakdown_t = summary_number(summary, "breakdown_time_s")
+    breakdown_t = summary_number(summary, "breakdown_time_since_injection_s")
     breakdown_p = summary_number(summary, "breakdown_pressure_mpa")
     if breakdown_t is not None and breakdown_p is not None:
         axes.plot(breakdown_t * 1e3, breakdown_p, marker="v", markersize=9, linestyle="none",
@@ -633,11 +633,8 @@ def choose_domain_snapshot(context):
         if label == "before_initiation":
             return label, path, "the run's before_initiation snapshot"
     start = context.injection_start()
-    first_crack = None
-    initiation = summary_number(context.summary, "crack_initiation_time_s")
-    if initiation is not None and start is not None:
-        first_crack = start + initiation
-    else:
+    first_crack = summary_number(context.summary, "crack_initiation_time_s")  # run clock
+    if first_crack is None:
         try:
             cracks = context.cracks()
         except MissingInput:

@@ -31,20 +31,25 @@ std::string bonds_csv(const Bonds& bonds, std::span<const BondStress> stresses) 
     return out;
 }
 
-std::string cracks_csv(const CrackCatalogue& cracks) {
-    std::string out = "id,step,time_s,x_mm,y_mm,orientation_deg,length_mm,mode,criterion,"
-                      "normal_stress_mpa,shear_stress_mpa,energy_j,particle_i,particle_j,bond,"
-                      "borehole_pressure_mpa\n";
+std::string cracks_csv(const CrackCatalogue& cracks, std::optional<double> injection_time) {
+    std::string out = injection_time ? "id,step,time_s,time_since_injection_s," : "id,step,time_s,";
+    out += "x_mm,y_mm,orientation_deg,length_mm,mode,criterion,normal_stress_mpa,"
+           "shear_stress_mpa,energy_j,particle_i,particle_j,bond,borehole_pressure_mpa\n";
     auto it = std::back_inserter(out);
     for (std::size_t k = 0; k < cracks.size(); ++k) {
         const Crack& c = cracks[k];
-        fmt::format_to(
-            it,
-            "{},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{},{},{:.6g},{:.6g},{:.6g},{},{},{},{:.6g}\n",
-            k, c.step, c.time, c.position.x / mm, c.position.y / mm, c.orientation * 180.0 / pi,
-            c.length / mm, crack_mode_name(c.mode), failure_criterion_name(c.criterion),
-            c.normal_stress / mpa, c.shear_stress / mpa, c.energy, c.particle_i, c.particle_j,
-            c.bond, c.borehole_pressure / mpa);
+        fmt::format_to(it, "{},{},{:.9g},", k, c.step, c.time);
+        // Empty for a crack before injection (in the confinement).
+        if (injection_time && c.time >= *injection_time)
+            fmt::format_to(it, "{:.9g},", c.time - *injection_time);
+        else if (injection_time)
+            out.push_back(',');
+        fmt::format_to(it,
+                       "{:.9g},{:.9g},{:.6g},{:.9g},{},{},{:.6g},{:.6g},{:.6g},{},{},{},{:.6g}\n",
+                       c.position.x / mm, c.position.y / mm, c.orientation * 180.0 / pi,
+                       c.length / mm, crack_mode_name(c.mode), failure_criterion_name(c.criterion),
+                       c.normal_stress / mpa, c.shear_stress / mpa, c.energy, c.particle_i,
+                       c.particle_j, c.bond, c.borehole_pressure / mpa);
     }
     return out;
 }

@@ -11,20 +11,22 @@
 
 namespace hfdem {
 
-std::string hydrofrac_timeseries_csv(const std::vector<HydrofracSample>& samples) {
-    std::string csv = "time_s,step,borehole_pressure_mpa,injected_volume_m3,"
+std::string hydrofrac_timeseries_csv(const std::vector<HydrofracSample>& samples,
+                                     double injection_time) {
+    std::string csv = "time_s,time_since_injection_s,step,borehole_pressure_mpa,injected_volume_m3,"
                       "wall_left_stress_mpa,wall_right_stress_mpa,wall_bottom_stress_mpa,"
                       "wall_top_stress_mpa,cracks_tensile,cracks_shear,kinetic_energy_j,"
                       "fluid_stored_m3,fluid_outflow_m3,fluid_balance_relative_error\n";
     auto it = std::back_inserter(csv);
     for (const HydrofracSample& s : samples)
         fmt::format_to(it,
-                       "{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.9g},"
-                       "{:.9g},{:.3g}\n",
-                       s.time, s.step, s.borehole_pressure / mpa, s.injected,
-                       s.wall_stress[0] / mpa, s.wall_stress[1] / mpa, s.wall_stress[2] / mpa,
-                       s.wall_stress[3] / mpa, s.cracks_tensile, s.cracks_shear, s.kinetic_energy,
-                       s.fluid_stored, s.fluid_outflow, s.balance_relative_error);
+                       "{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},"
+                       "{:.9g},{:.9g},{:.3g}\n",
+                       s.time, s.time - injection_time, s.step, s.borehole_pressure / mpa,
+                       s.injected, s.wall_stress[0] / mpa, s.wall_stress[1] / mpa,
+                       s.wall_stress[2] / mpa, s.wall_stress[3] / mpa, s.cracks_tensile,
+                       s.cracks_shear, s.kinetic_energy, s.fluid_stored, s.fluid_outflow,
+                       s.balance_relative_error);
     return csv;
 }
 
@@ -141,14 +143,19 @@ ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
     s.quantity("injection_start_time", rec.injection_time, unit::second);
     s.quantity("crack_initiation_pressure",
                first ? std::optional(first->borehole_pressure) : std::nullopt, unit::mpa);
-    s.quantity("crack_initiation_time",
+    // Times on the run's clock (that of cracks.csv, timeseries.csv and snapshots.pvd), and
+    // since the start of injection.
+    s.quantity("crack_initiation_time", first ? std::optional(first->time) : std::nullopt,
+               unit::second);
+    s.quantity("crack_initiation_time_since_injection",
                first ? std::optional(first->time - rec.injection_time) : std::nullopt,
                unit::second);
     s.quantity("first_crack_distance_from_centre", first_distance, unit::mm);
     s.value("crack_initiation_step", first ? nlohmann::ordered_json(first->step) : nullptr);
     s.quantity("breakdown_pressure", rec.peak.value, unit::mpa);
     s.value("breakdown_step", rec.peak.step);
-    s.quantity("breakdown_time", rec.peak.time - rec.injection_time, unit::second);
+    s.quantity("breakdown_time", rec.peak.time, unit::second);
+    s.quantity("breakdown_time_since_injection", rec.peak.time - rec.injection_time, unit::second);
     s.quantity("final_borehole_pressure", fluid.borehole_pressure(), unit::mpa);
     s.value("cracks_before_injection", rec.cracks_before);
     s.value("cracks_tensile", tensile);
@@ -161,8 +168,9 @@ ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
     s.quantity("fracture_azimuth", fracture_azimuth(sim.cracks()), unit::degree);
     // Spec section 10: the fluid front and the crack aperture when it reaches the outline.
     s.value("fluid_at_boundary_step", front.step ? nlohmann::ordered_json(*front.step) : nullptr);
-    s.quantity("fluid_at_boundary_time", at_boundary(front.time - rec.injection_time),
-               unit::second);
+    s.quantity("fluid_at_boundary_time", at_boundary(front.time), unit::second);
+    s.quantity("fluid_at_boundary_time_since_injection",
+               at_boundary(front.time - rec.injection_time), unit::second);
     s.quantity("fluid_at_boundary_borehole_pressure", at_boundary(front.borehole_pressure),
                unit::mpa);
     s.value("broken_pairs_at_boundary",
@@ -183,7 +191,10 @@ ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
     s.quantity("stress_map_spacing", config.output.stress_map_spacing, unit::mm);
     auto snapshots = nlohmann::ordered_json::array();
     for (const SnapshotEntry& snap : rec.snapshots)
-        snapshots.push_back({{"label", snap.label}, {"step", snap.step}, {"time_s", snap.time}});
+        snapshots.push_back({{"label", snap.label},
+                             {"step", snap.step},
+                             {"time_s", snap.time},
+                             {"time_since_injection_s", snap.time - rec.injection_time}});
     s.value("snapshots", std::move(snapshots));
     s.quantity("injected_volume", balance.injected, unit::m3);
     s.quantity("fluid_stored_change", balance.stored_change, unit::m3);
@@ -194,7 +205,8 @@ ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
     s.quantity("viscosity", config.fluid.fluid.viscosity, unit::pa_s);
     closing_keys(s, sim, rec, end);
     ScenarioResult r = final_state(sim, config, s, end);
-    r.timeseries_csv = hydrofrac_timeseries_csv(rec.samples);
+    r.timeseries_csv = hydrofrac_timeseries_csv(rec.samples, rec.injection_time);
+    r.injection_time = rec.injection_time;
     r.snapshots = rec.snapshots;
     return r;
 }
@@ -209,7 +221,7 @@ ScenarioResult confinement_partial_result(const CaseConfig& config, const Simula
     s.value("confinement_steps", rec.confinement.steps);
     closing_keys(s, sim, rec, end);
     ScenarioResult r = final_state(sim, config, s, end);
-    r.timeseries_csv = hydrofrac_timeseries_csv({});
+    r.timeseries_csv = hydrofrac_timeseries_csv({}, 0.0);
     return r;
 }
 

@@ -14,8 +14,10 @@
 
 namespace hfdem {
 
-// timeseries.csv: one row per sample.
-std::string hydrofrac_timeseries_csv(const std::vector<HydrofracSample>& samples);
+// timeseries.csv: one row per sample; time_s on the run's clock (that of cracks.csv and
+// snapshots.pvd) and time_since_injection_s from `injection_time`.
+std::string hydrofrac_timeseries_csv(const std::vector<HydrofracSample>& samples,
+                                     double injection_time);
 
 // The principal axis of the covariance of the crack positions, degrees from +x in
 // [0, 180); nullopt for fewer than two cracks.

@@ -15,7 +15,7 @@ void write_scenario_result(const std::filesystem::path& dir, const ScenarioResul
         stresses.push_back(bond_stress(b, result.thickness));
     write_file_atomically(dir / "summary.json", result.summary.dump(2) + "\n");
     write_file_atomically(dir / "timeseries.csv", result.timeseries_csv);
-    write_file_atomically(dir / "cracks.csv", cracks_csv(result.cracks));
+    write_file_atomically(dir / "cracks.csv", cracks_csv(result.cracks, result.injection_time));
     write_file_atomically(dir / "particles.csv", particles_csv(result.particles));
     write_file_atomically(dir / "bonds.csv", bonds_csv(result.bonds, stresses));
     write_snapshot_series(dir, result.snapshots);

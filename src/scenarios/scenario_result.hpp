@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct ScenarioResult {
     Particles particles;
     Bonds bonds;
     double thickness = 1.0;
+    // The run's clock at the start of injection (hydrofrac): the origin of the
+    // time_since_injection_s columns; none for a run without injection.
+    std::optional<double> injection_time;
     // The ParaView snapshots of the run (written as they were taken, into
     // RunOptions::output_dir), listed in snapshots.pvd in time order.
     std::vector<SnapshotEntry> snapshots;

@@ -194,9 +194,11 @@ struct HydrofracRun {
         summary["pressurizing_rate_mpa_s"] = 10000.0;
         summary["injection_start_time_s"] = t0;
         summary["crack_initiation_pressure_mpa"] = 24.0;
-        summary["crack_initiation_time_s"] = initiation;
+        summary["crack_initiation_time_s"] = t0 + initiation; // the run's clock
+        summary["crack_initiation_time_since_injection_s"] = initiation;
         summary["breakdown_pressure_mpa"] = 25.0;
-        summary["breakdown_time_s"] = initiation + 1e-4;
+        summary["breakdown_time_s"] = t0 + initiation + 1e-4;
+        summary["breakdown_time_since_injection_s"] = initiation + 1e-4;
         write(dir / "summary.json", summary.dump(2) + "\n");
 
         std::string timeseries = "time_s,step,borehole_pressure_mpa,injected_volume_m3,"

@@ -198,7 +198,7 @@ TEST(HydrofracScenario, TinySpecimenFracturesFromTheBoreholeAndReportsConsistent
     // so at least the largest sampled pressure.
     const Table series = read_table(out / "timeseries.csv");
     EXPECT_EQ(series.header,
-              split("time_s,step,borehole_pressure_mpa,injected_volume_m3,"
+              split("time_s,time_since_injection_s,step,borehole_pressure_mpa,injected_volume_m3,"
                     "wall_left_stress_mpa,wall_right_stress_mpa,wall_bottom_stress_mpa,"
                     "wall_top_stress_mpa,cracks_tensile,cracks_shear,kinetic_energy_j,"
                     "fluid_stored_m3,fluid_outflow_m3,fluid_balance_relative_error",
