@@ -146,8 +146,10 @@ Checkpoint decode_checkpoint(std::string_view bytes, std::uint64_t expected_fing
     return checkpoint;
 }
 
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
-    write_file_atomically(path, encode_checkpoint(checkpoint));
+std::size_t write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
+    const std::string bytes = encode_checkpoint(checkpoint);
+    write_file_atomically(path, bytes);
+    return bytes.size();
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expected_fingerprint) {

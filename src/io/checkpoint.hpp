@@ -108,7 +108,8 @@ Checkpoint decode_checkpoint(std::string_view bytes, std::uint64_t expected_fing
 
 // Written atomically (temporary file, then rename): the previous checkpoint stays
 // whole until the new one has replaced it.
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
+// Returns the file's size in bytes.
+std::size_t write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
 Checkpoint read_checkpoint(const std::filesystem::path& path, std::uint64_t expected_fingerprint);
 
 } // namespace hfdem

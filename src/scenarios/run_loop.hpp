@@ -36,7 +36,7 @@ StepTrigger either(StepTrigger a, StepTrigger b);
 
 // How a run of the loop ended.
 struct LoopOutcome {
-    std::string stop_reason; // the reason given to stop(), or the interruption's
+    std::string stop_reason; // the reason given to stop(); empty when interrupted
     int stop_signal = 0;     // the signal that interrupted it (SIGINT, SIGTERM), 0 if none
     bool interrupted() const { return stop_signal != 0; }
 };
@@ -56,8 +56,8 @@ class RunLoop {
     // After the step that brought the count to `s` when trigger(s).
     void after_step(StepTrigger when, Action what);
 
-    // From an action: the run ends after this step's actions have run (the first
-    // reason given is kept).
+    // From an action (or an updater): the run ends after this step's actions have run
+    // (the first of stop() and interrupt() is kept).
     void stop(std::string reason);
     // From an action: a stop request (the signal's number) ends the run likewise.
     void interrupt(int signal);

@@ -64,9 +64,13 @@ void RunSession::write_checkpoint(const Simulation& simulation, ScenarioSection 
     checkpoint.wall_seconds = total_wall_seconds();
     checkpoint.simulation = simulation.state();
     checkpoint.scenario = std::move(section);
-    hfdem::write_checkpoint(options_.checkpoint_file, checkpoint);
+    const auto start = std::chrono::steady_clock::now();
+    const std::size_t bytes = hfdem::write_checkpoint(options_.checkpoint_file, checkpoint);
     last_checkpoint_time_ = std::chrono::steady_clock::now();
     last_checkpoint_step_ = simulation.step_count();
+    progress_.message(fmt::format("checkpoint at step {}: {:.3g} MB in {:.3g} s",
+                                  simulation.step_count(), 1e-6 * static_cast<double>(bytes),
+                                  seconds_since(start)));
 }
 
 void RunSession::check_health(const Simulation& simulation) const {
