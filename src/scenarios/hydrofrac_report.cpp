@@ -1,8 +1,8 @@
 #include "scenarios/hydrofrac_report.hpp"
 
 #include "core/constants.hpp"
-#include "hfdem/version.hpp"
 #include "io/summary.hpp"
+#include "scenarios/summary_keys.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -61,12 +61,7 @@ namespace {
 // The keys every hydrofrac summary starts with.
 void common_keys(Summary& s, const CaseConfig& config, const Simulation& sim,
                  const HydrofracRecorder& rec) {
-    s.value("scenario", scenario_name(config.scenario));
-    s.value("title", config.title);
-    s.value("hfdem_version", version_string);
-    s.value("particles", sim.particles().size());
-    s.value("bonds", sim.bonds().size());
-    s.value("porosity", rec.porosity);
+    add_specimen_keys(s, config, sim, rec.porosity);
 }
 
 void closing_keys(Summary& s, const Simulation& sim, const HydrofracRecorder& rec,

@@ -3,12 +3,12 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/stop_signal.hpp"
-#include "hfdem/version.hpp"
 #include "io/summary.hpp"
 #include "scenarios/permeability_recorder.hpp"
 #include "scenarios/run_session.hpp"
 #include "scenarios/snapshot.hpp"
 #include "scenarios/specimen_setup.hpp"
+#include "scenarios/summary_keys.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -235,12 +235,7 @@ ScenarioResult permeability_result(const CaseConfig& config, Simulation& sim,
     const FluidBalanceReport balance = fluid.balance_report();
     const auto& sides = config.fluid.boundaries;
     Summary s;
-    s.value("scenario", scenario_name(config.scenario));
-    s.value("title", config.title);
-    s.value("hfdem_version", version_string);
-    s.value("particles", sim.particles().size());
-    s.value("bonds", sim.bonds().size());
-    s.value("porosity", rec.porosity);
+    add_specimen_keys(s, config, sim, rec.porosity);
     s.value("domains", fluid.network().domain_count());
     s.value("channels", fluid.network().channels().size());
     s.quantity("permeability", run.phase_permeability(last), unit::m2);

@@ -3,10 +3,10 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/stop_signal.hpp"
-#include "hfdem/version.hpp"
 #include "io/summary.hpp"
 #include "scenarios/run_session.hpp"
 #include "scenarios/specimen_setup.hpp"
+#include "scenarios/summary_keys.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -244,12 +244,7 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
     for (const auto& c : sim.cracks())
         (c.mode == CrackMode::tensile ? energy_tensile : energy_shear) += c.energy;
     Summary s;
-    s.value("scenario", scenario_name(config.scenario));
-    s.value("title", config.title);
-    s.value("hfdem_version", version_string);
-    s.value("particles", sim.particles().size());
-    s.value("bonds", sim.bonds().size());
-    s.value("porosity", rec.porosity);
+    add_specimen_keys(s, config, sim, rec.porosity);
     s.value("steps", sim.step_count());
     s.quantity("time_step", sim.time_step(), unit::second);
     s.quantity("stable_time_step", rec.stable_time_step, unit::second);
