@@ -529,6 +529,11 @@ FluidState FluidCoupling::state() const {
     s.time = time_;
     s.topology_changes = statistics_.topology_changes;
     s.steps = statistics_.steps;
+    s.forced_particles = forced_particles_;
+    for (const std::int32_t p : forced_particles_) {
+        s.forced_force.push_back(fluid_force_[at(p)]);
+        s.forced_moment.push_back(fluid_moment_[at(p)]);
+    }
     return s;
 }
 
@@ -566,7 +571,13 @@ void FluidCoupling::restore(const FluidParameters& parameters, const FluidState&
     fluid_force_.assign(particles.size(), Vec2{});
     fluid_moment_.assign(particles.size(), 0.0);
     particle_forced_.assign(particles.size(), 0);
-    forced_particles_.clear();
+    forced_particles_ = state.forced_particles;
+    for (std::size_t k = 0; k < forced_particles_.size(); ++k) {
+        const std::size_t p = at(forced_particles_[k]);
+        fluid_force_[p] = state.forced_force[k];
+        fluid_moment_[p] = state.forced_moment[k];
+        particle_forced_[p] = 1;
+    }
     contact_list_revision_ = unknown_revision;
 }
 

@@ -64,6 +64,11 @@ struct FluidState {
     double time = 0.0;           // fluid time, s (advances in fluid-only steps too)
     std::int64_t topology_changes = 0;
     std::int64_t steps = 0;
+    // What the last step's E19/E20 forces were, on the particles it forced (in the order
+    // it forced them): read by a snapshot taken before the next step.
+    std::vector<std::int32_t> forced_particles;
+    std::vector<Vec2> forced_force;
+    std::vector<double> forced_moment;
 };
 
 // Wall-clock seconds spent in each part of the stage, cumulative since start() (the

@@ -35,7 +35,7 @@ static_assert(aggregate_field_count<PairForce>() == 3 && sizeof(PairForce) == 32
               "PairForce changed: update the checkpoint codec and version");
 static_assert(aggregate_field_count<SimulationState>() == 18,
               "SimulationState changed: update the checkpoint codec and version");
-static_assert(aggregate_field_count<FluidState>() == 12,
+static_assert(aggregate_field_count<FluidState>() == 15,
               "FluidState changed: update the checkpoint codec and version");
 // DomainInventory's 11th field, block_counters, is scratch: not saved.
 static_assert(aggregate_field_count<DomainInventory>() == 11,
@@ -297,6 +297,9 @@ void put(BinaryWriter& w, const FluidState& f) {
     w.f64(f.time);
     w.i64(f.topology_changes);
     w.i64(f.steps);
+    w.list(f.forced_particles, [&](std::int32_t id) { w.i32(id); });
+    w.list(f.forced_force, [&](Vec2 v) { w.vec2(v); });
+    w.list(f.forced_moment, [&](double v) { w.f64(v); });
 }
 FluidState get_fluid_state(BinaryReader& r) {
     FluidState f;
@@ -315,6 +318,9 @@ FluidState get_fluid_state(BinaryReader& r) {
     f.time = r.f64();
     f.topology_changes = r.i64();
     f.steps = r.i64();
+    r.list(f.forced_particles, 4, "forced-particle count", [&] { return r.i32(); });
+    r.list(f.forced_force, 16, "forced-particle force count", [&] { return r.vec2(); });
+    r.list(f.forced_moment, 8, "forced-particle moment count", [&] { return r.f64(); });
     return f;
 }
 
@@ -348,6 +354,13 @@ void check_fluid(const FluidState& f, std::size_t particles) {
     }
     for (std::size_t k = 0; k < f.borehole_ring.size(); ++k)
         check_id(f.borehole_ring[k], "borehole ring entry", k);
+    if (f.forced_force.size() != f.forced_particles.size() ||
+        f.forced_moment.size() != f.forced_particles.size())
+        throw MalformedData{fmt::format("{} forced particles, but {} fluid forces and {} moments",
+                                        f.forced_particles.size(), f.forced_force.size(),
+                                        f.forced_moment.size())};
+    for (std::size_t k = 0; k < f.forced_particles.size(); ++k)
+        check_id(f.forced_particles[k], "forced particle", k);
 }
 
 void put_state(BinaryWriter& w, const SimulationState& s) {
