@@ -109,13 +109,15 @@ std::unique_ptr<Simulation> start_hydrofrac(const CaseConfig& config, HydrofracR
 // The confinement phase (spec section 6) on the run loop, with periodic checkpoints.
 LoopOutcome confine(Simulation& sim, const CaseConfig& config, HydrofracRecorder& rec,
                     RunSession& session) {
-    if (!rec.confinement.active)
+    // Nothing to do for an unconfined case, or when resuming from a checkpoint written
+    // at the step the confinement converged.
+    if (!rec.confinement.active || rec.confinement.converged)
         return {};
     const ConfinementServo approach(sim, config.confinement);
     RunLoop loop([&] { sim.step(); }, [&] { return sim.step_count(); });
     schedule_confinement(loop, sim, config.confinement, rec.confinement);
     loop.after_step(every_steps(config.output.interval_steps), [&] {
-        if (session.checkpoint_due(sim.step_count()))
+        if (!loop.stopping() && session.checkpoint_due(sim.step_count()))
             session.write_checkpoint(sim, hydrofrac_section(rec, sim.state()));
     });
     session.poll_stop_request(loop, [&](double wall) {

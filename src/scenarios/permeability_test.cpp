@@ -73,12 +73,16 @@ class PermeabilityRun {
 
     // Phase 0 (spec section 6): the servo walls to the confining stresses, if any.
     LoopOutcome confine() {
-        if (!rec_.confinement.active)
+        // Nothing to do unconfined, or resumed at the step the confinement converged.
+        if (!rec_.confinement.active || rec_.confinement.converged)
             return {};
         const ConfinementServo approach(sim_, config_.confinement);
         RunLoop loop([&] { sim_.step(); }, [&] { return sim_.step_count(); });
         schedule_confinement(loop, sim_, config_.confinement, rec_.confinement);
-        loop.after_step(every_steps(config_.output.interval_steps), [&] { checkpoint_if_due(); });
+        loop.after_step(every_steps(config_.output.interval_steps), [&] {
+            if (!loop.stopping())
+                checkpoint_if_due();
+        });
         session_.poll_stop_request(loop);
         const LoopOutcome outcome = loop.run();
         if (!outcome.interrupted())

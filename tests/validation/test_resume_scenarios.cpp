@@ -5,8 +5,7 @@
 // --resume, end with the results of an uninterrupted run: summary.json equal but for
 // the session's fields, every other result file (the tables, snapshots.pvd, every
 // snapshots/*.vtp, the stress maps) byte for byte. Also an interrupted `hfdem cases`
-// batch run again, and --resume on a finished run (the ...KnownBug suites at the end
-// fail with the current src/: see there).
+// batch run again, and --resume on a finished run.
 //
 // The kill moments are chosen by watching the run, never by the clock (the machine may
 // be busy): the step of the checkpoint the child last wrote, or the progress messages on
@@ -505,8 +504,8 @@ class HydrofracResume : public ::testing::Test {
     void SetUp() override {
         ASSERT_TRUE(ref_.error.empty()) << ref_.error;
         // What the interruptions rely on (else the case needs retuning): the phases, and
-        // no periodic checkpoint at the confinement's last step (the known bug of
-        // CheckpointAtTheLastStepOfTheConfinementResumes, at the end).
+        // the interruptions' checkpoint grid off the confinement's last step (the case of
+        // NoCheckpointAtTheStepTheConfinementConverges is tested on its own).
         ASSERT_GT(ref_.step_of("confinement_steps"), ref_.grid_step(0.3) + 1000) << ref_.summary;
         ASSERT_EQ(ref_.step_of("injection_start_step"), ref_.step_of("confinement_steps"));
         ASSERT_NE(ref_.step_of("confinement_steps") % checkpoint_grid, 0) << ref_.summary;
@@ -686,24 +685,22 @@ TEST_F(PermeabilityResume, SigkillAfterAPeriodicCheckpointInTheConfinementAndThe
 }
 
 // ---------------------------------------------------------------------------------------
-// KNOWN BUGS: these tests fail with the current src/ (see the comment of each); they state
-// the guarantee as it should hold. The suites are named ...KnownBug until fixed.
+// Two cases found by these tests and fixed: a periodic checkpoint due at the step the
+// confinement converges, and --resume on a finished run.
 
 namespace {
 
-// KNOWN BUG (scenarios/hydrofrac.cpp confine(), scenarios/permeability_test.cpp
-// PermeabilityRun::confine()): a periodic checkpoint that falls due at the step at which
-// the confinement converges is written, because the loop runs every action of that step
-// after the confinement's own one has stopped it, while the recorder still says
-// "confinement". Resumed, the confinement's loop waits for the end of a burst that has
-// passed (schedule_confinement fires at step - origin == burst_end only) and never ends.
-//
-// The case with its checkpoint interval set to the confinement's length (the intervals
-// are not part of the case: the results are the reference's), so that the first
-// periodic checkpoint is at the confinement's last step; SIGKILL then, and --resume.
-void resume_the_checkpoint_of_the_last_confinement_step(
-    const Reference& ref, const std::function<std::string(const Checkpoint&)>& describe,
-    const std::function<bool(const Checkpoint&)>& in_confinement) {
+// A periodic checkpoint that falls due at the step at which the confinement converges is
+// not written (the confinement's action has stopped the loop): written there, it would
+// hold a recorder still in the confinement, whose burst has ended, and a resumed run
+// would wait for that burst's end forever. The case with its checkpoint interval set to
+// the confinement's length (the intervals are not part of the case: the results are the
+// reference's), run to its end with its checkpoint messages on stderr: none at the
+// confinement's last step, and the results are the reference's.
+// `next_phase_steps`: whether the phase after the confinement advances the step count (the
+// hydrofrac injection); the permeability test's fluid-only phase does not, so a
+// checkpoint there carries the confinement's last step number, legitimately.
+void no_checkpoint_at_the_last_confinement_step(const Reference& ref, bool next_phase_steps) {
     const std::int64_t last = ref.step_of("confinement_steps");
     ASSERT_GT(last, 0);
     std::string text = read(ref.case_file);
@@ -716,81 +713,34 @@ void resume_the_checkpoint_of_the_last_confinement_step(
     ASSERT_EQ(case_fingerprint(load_case_file(case_file.string())), ref.fingerprint);
 
     const fs::path out = ref.dir / "last-confinement-step";
-    {
-        Child child(run_arguments(case_file, out), ref.dir / "last-confinement-step.log");
-        ASSERT_TRUE(wait_for_checkpoint(child, out / checkpoint_file_name, ref.fingerprint, last))
-            << child.output();
-        child.signal(SIGKILL);
-        ASSERT_EQ(child.wait(), 128 + SIGKILL);
+    const Finished run =
+        run_to_end(run_arguments(case_file, out, false), ref.dir / "last-confinement-step.log",
+                   {"HFDEM_PYTHON=/bin/false"});
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("checkpoint at step "), std::string::npos) << run.output;
+    if (next_phase_steps) {
+        EXPECT_EQ(run.output.find("checkpoint at step " + std::to_string(last) + ":"),
+                  std::string::npos)
+            << run.output;
     }
-    const std::optional<Checkpoint> left =
-        try_read_checkpoint(out / checkpoint_file_name, ref.fingerprint);
-    ASSERT_TRUE(left);
-    ASSERT_EQ(left->simulation.step, last)
-        << "killed too late: the next periodic checkpoint replaced the one at the "
-           "confinement's last step";
-    std::printf("[landed] %s, SIGKILL after the checkpoint at the confinement's last step: "
-                "resumed in %s\n",
-                ref.name.c_str(), describe(*left).c_str());
-    std::fflush(stdout);
-    ASSERT_TRUE(in_confinement(*left)) << describe(*left);
-
-    Child resumed(with(run_arguments(case_file, out), "--resume"),
-                  ref.dir / "last-confinement-step-resumed.log");
-    // A checkpoint past the reference's last step: the run went on beyond its end.
-    if (wait_for_checkpoint(resumed, out / checkpoint_file_name, ref.fingerprint,
-                            ref.steps() + 1)) {
-        const std::optional<Checkpoint> runaway =
-            try_read_checkpoint(out / checkpoint_file_name, ref.fingerprint);
-        resumed.signal(SIGTERM);
-        resumed.wait();
-        ADD_FAILURE() << ref.name << ": resumed from the checkpoint of step " << last
-                      << ", the confinement's last step, the run never leaves the confinement: "
-                      << "its checkpoint is in "
-                      << (runaway ? describe(*runaway) : std::string("?"))
-                      << ", past the uninterrupted run's end at step " << ref.steps()
-                      << " (stopped with SIGTERM)\n"
-                      << resumed.output();
-        return;
-    }
-    const std::optional<int> code = resumed.wait();
-    ASSERT_EQ(code, 0) << resumed.output();
-    EXPECT_EQ(resumed_step(resumed.output()), last) << resumed.output();
-    expect_same_results(out, ref.out, ref.fingerprint, ref.name + " resumed at the last step");
+    expect_same_results(out, ref.out, ref.fingerprint,
+                        ref.name + " with a checkpoint due at the confinement's last step");
 }
 
 } // namespace
 
-class HydrofracResumeKnownBug : public HydrofracResume {};
-class PermeabilityResumeKnownBug : public PermeabilityResume {};
-
-TEST_F(HydrofracResumeKnownBug, CheckpointAtTheLastStepOfTheConfinementResumes) {
-    resume_the_checkpoint_of_the_last_confinement_step(
-        ref_,
-        [](const Checkpoint& c) {
-            const HydrofracPlace place = hydrofrac_place(c);
-            return place.text() + " at step " + std::to_string(place.step);
-        },
-        [](const Checkpoint& c) {
-            return hydrofrac_place(c).phase == HydrofracPhase::confinement;
-        });
+TEST_F(HydrofracResume, NoCheckpointAtTheStepTheConfinementConverges) {
+    no_checkpoint_at_the_last_confinement_step(ref_, true);
 }
 
-TEST_F(PermeabilityResumeKnownBug, CheckpointAtTheLastStepOfTheConfinementResumes) {
-    resume_the_checkpoint_of_the_last_confinement_step(
-        ref_, permeability_place, [](const Checkpoint& c) {
-            return read_permeability_section(c, "checkpoint.bin").phase ==
-                   PermeabilityPhase::confinement;
-        });
+TEST_F(PermeabilityResume, NoCheckpointAtTheStepTheConfinementConverges) {
+    no_checkpoint_at_the_last_confinement_step(ref_, false);
 }
 
-// KNOWN BUG (scenarios/hydrofrac.cpp run_hydrofrac(), scenarios/permeability_test.cpp
-// run_permeability()): --resume on a finished run takes the last snapshot again ("final"
-// of the hydrofrac run, "steady" of the permeability test) from the engine restored
-// from the checkpoint, whose fluid forces are not part of the state and are zero until it
-// takes a step: snapshots/final_particles.vtp (steady_particles.vtp) differs in its
-// fluid_force_n array, every other file is the same.
-TEST_F(HydrofracResumeKnownBug, ResumingTheFinishedRunReproducesItsResults) {
+// --resume on a finished run takes the last snapshot again ("final" of the hydrofrac run,
+// "steady" of the permeability test) from the engine restored from the checkpoint: the
+// fluid forces of its last step are part of the state, so the snapshot is the same.
+TEST_F(HydrofracResume, ResumingTheFinishedRunReproducesItsResults) {
     const fs::path out = ref_.dir / "finished";
     fs::copy(ref_.out, out, fs::copy_options::recursive);
     const Finished again =
@@ -800,7 +750,7 @@ TEST_F(HydrofracResumeKnownBug, ResumingTheFinishedRunReproducesItsResults) {
     expect_same_results(out, ref_.out, ref_.fingerprint, "the finished run resumed");
 }
 
-TEST_F(PermeabilityResumeKnownBug, ResumingTheFinishedTestReproducesItsResults) {
+TEST_F(PermeabilityResume, ResumingTheFinishedTestReproducesItsResults) {
     const fs::path out = ref_.dir / "finished";
     fs::copy(ref_.out, out, fs::copy_options::recursive);
     const Finished again =
