@@ -944,13 +944,15 @@ CaseSchema make_schema() {
     k.push_back(real(
         "checkpoint.interval_wall_s", units::s, non_negative(), optional_key(),
         "A checkpoint is written once this much wall-clock time has passed since the last "
-        "one (checked after each output interval); 0 switches it off.",
+        "one (checked after each output interval, and after each fluid step of the "
+        "permeability test's fluid-only phases); 0 switches it off.",
         [](auto& c) -> auto& { return c.checkpoint.interval_wall_s; }));
     k.push_back(integer(
         "checkpoint.interval_steps", units::steps, {ge(0.0), {}}, optional_key(),
         "A checkpoint is written once this many steps have passed since the last one "
         "(checked after each output interval, so it rounds up to a multiple of "
-        "output.interval_steps); 0 switches it off.",
+        "output.interval_steps; the permeability test's fluid-only steps do not count); 0 "
+        "switches it off.",
         [](auto& c) -> auto& { return c.checkpoint.interval_steps; }));
 
     s.rules = make_rules();
