@@ -118,7 +118,7 @@ LoopOutcome confine(Simulation& sim, const CaseConfig& config, HydrofracRecorder
     schedule_confinement(loop, sim, config.confinement, rec.confinement);
     loop.after_step(every_steps(config.output.interval_steps), [&] {
         if (!loop.stopping() && session.checkpoint_due(sim.step_count()))
-            session.write_checkpoint(sim, hydrofrac_section(rec, sim.state()));
+            session.write_checkpoint(sim, hydrofrac_section(rec, sim.step_count()));
     });
     session.poll_stop_request(loop, [&](double wall) {
         ProgressStatus st;
@@ -234,7 +234,7 @@ void end_interval(Simulation& sim, const CaseConfig& config, HydrofracRecorder& 
     if (!rec.stop_reason.empty())
         loop.stop(rec.stop_reason);
     else if (session.checkpoint_due(sim.step_count()))
-        session.write_checkpoint(sim, hydrofrac_section(rec, sim.state()));
+        session.write_checkpoint(sim, hydrofrac_section(rec, sim.step_count()));
 }
 
 ProgressStatus injection_progress(const Simulation& sim, const CaseConfig& config,
@@ -288,7 +288,7 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     session.set_health_limits(platen_health_limits(sim));
     const RunFiles files{config, options, rec};
     const auto checkpoint_now = [&] {
-        session.write_checkpoint(sim, hydrofrac_section(rec, sim.state()));
+        session.write_checkpoint(sim, hydrofrac_section(rec, sim.step_count()));
     };
     RunEnd end;
     end.threads = options.threads;

@@ -58,7 +58,7 @@ SimulationState get_state(BinaryReader& r, const SimulationState& current) {
     return r.boolean() ? current : get_simulation_state(r);
 }
 
-void put(BinaryWriter& w, const HydrofracRecorder& h, const SimulationState& current) {
+void put(BinaryWriter& w, const HydrofracRecorder& h, std::int64_t current_step) {
     w.u8(static_cast<std::uint8_t>(h.phase));
     w.f64(h.porosity);
     w.f64(h.stable_time_step);
@@ -93,7 +93,7 @@ void put(BinaryWriter& w, const HydrofracRecorder& h, const SimulationState& cur
     w.u64(h.boundary_opening.channels);
     w.f64(h.boundary_opening.mean_channel_aperture);
     w.text(h.stop_reason);
-    put_state(w, h.interval_state, h.interval_state.step == current.step);
+    put_state(w, h.interval_state, h.interval_state.step == current_step);
     // While the peak is in the current interval its state is the interval's start.
     put_state(w, h.peak_state, h.peak_in_interval);
     w.boolean(h.peak_in_interval);
@@ -167,11 +167,10 @@ void check(const HydrofracRecorder& h, const SimulationState& current) {
 
 } // namespace
 
-ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder,
-                                  const SimulationState& current) {
+ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder, std::int64_t current_step) {
     ScenarioSection section{std::string(hydrofrac_section_name), hydrofrac_section_version, {}};
     BinaryWriter w(section.bytes);
-    put(w, recorder, current);
+    put(w, recorder, current_step);
     return section;
 }
 

@@ -80,10 +80,10 @@ struct HydrofracRecorder {
 inline constexpr std::string_view hydrofrac_section_name = "hydrofrac";
 inline constexpr std::uint32_t hydrofrac_section_version = 1;
 
-// The section of a checkpoint taken at the state `current`: a saved state equal to it
-// (the interval's start, at the end of an interval) is not written twice.
-ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder,
-                                  const SimulationState& current);
+// The section of a checkpoint taken at the engine's step `current_step`: a saved state
+// of that step (the interval's start, at the end of an interval) is the checkpoint's own
+// engine state and is not written twice.
+ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder, std::int64_t current_step);
 // The recorder of a checkpoint (its section, and its engine state for the states that
 // were not written twice); CheckpointError naming `file_name` when it is not a hydrofrac
 // run's or is malformed.
