@@ -72,9 +72,7 @@ void put(BinaryWriter& w, const HydrofracRecorder& h, std::int64_t current_step)
     w.i32(h.kirsch_values);
     w.f64(h.saturated_area_before);
     w.list(h.samples, [&](const HydrofracSample& s) { put(w, s); });
-    w.f64(h.peak.value);
-    w.i64(h.peak.step);
-    w.f64(h.peak.time);
+    put(w, h.peak);
     w.i64(h.counts.tensile);
     w.i64(h.counts.shear);
     w.u64(h.first_crack.catalogue_start);
@@ -115,9 +113,7 @@ HydrofracRecorder get_recorder(BinaryReader& r, const SimulationState& current) 
     h.kirsch_values = r.i32();
     h.saturated_area_before = r.f64();
     r.list(h.samples, 112, "sample count", [&] { return get_sample(r); });
-    h.peak.value = r.f64();
-    h.peak.step = r.i64();
-    h.peak.time = r.f64();
+    h.peak = get_peak(r);
     h.counts.tensile = r.i64();
     h.counts.shear = r.i64();
     h.first_crack.catalogue_start = static_cast<std::size_t>(r.u64());

@@ -10,6 +10,8 @@ static_assert(aggregate_field_count<ConfinementState>() == 10,
               "ConfinementState changed: update the recorders' codec and versions");
 static_assert(aggregate_field_count<ConfinementEquilibrium>() == 4,
               "ConfinementEquilibrium changed: update the recorders' codec and versions");
+static_assert(aggregate_field_count<PeakTracker>() == 3 && sizeof(PeakTracker) == 24,
+              "PeakTracker changed: update the recorders' codec and versions");
 static_assert(aggregate_field_count<SnapshotEntry>() == 4,
               "SnapshotEntry changed: update the recorders' codec and versions");
 
@@ -56,6 +58,19 @@ std::optional<std::size_t> get_optional_index(BinaryReader& r) {
     const bool present = r.boolean();
     const std::uint64_t value = r.u64();
     return present ? std::optional<std::size_t>(value) : std::nullopt;
+}
+
+void put(BinaryWriter& w, const PeakTracker& p) {
+    w.f64(p.value);
+    w.i64(p.step);
+    w.f64(p.time);
+}
+PeakTracker get_peak(BinaryReader& r) {
+    PeakTracker p;
+    p.value = r.f64();
+    p.step = r.i64();
+    p.time = r.f64();
+    return p;
 }
 
 void put(BinaryWriter& w, const SnapshotEntry& e) {
