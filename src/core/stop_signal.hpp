@@ -3,7 +3,7 @@
 namespace hfdem {
 
 // SIGINT / SIGTERM as a request to stop (docs/long-runs.md, "Signals"). The first
-// signal only sets a flag, which the scenario loop reads between bursts of steps: it
+// signal only sets a flag, which the run loop polls every few hundred steps: it
 // then writes a checkpoint and a partial report and the program exits 128 + signal.
 // A second signal ends the process at once (_exit(128 + signal)).
 void install_stop_signal_handlers();
