@@ -112,6 +112,36 @@ void schedule_confinement(RunLoop& loop, Simulation& simulation, const Confineme
         });
 }
 
+LoopOutcome run_confinement_phase(Simulation& simulation, const ConfinementConfig& config,
+                                  std::int64_t output_interval, ConfinementState& state,
+                                  RunSession& session,
+                                  const std::function<ScenarioSection()>& section) {
+    if (!state.active || state.converged)
+        return {};
+    const ConfinementServo approach(simulation, config);
+    RunLoop loop([&] { simulation.step(); }, [&] { return simulation.step_count(); });
+    schedule_confinement(loop, simulation, config, state);
+    // Not at the step it converges (the loop is stopping): the recorder would still be in
+    // the confinement, whose last burst has ended.
+    loop.after_step(every_steps(output_interval), [&] {
+        if (!loop.stopping() && session.checkpoint_due(simulation.step_count()))
+            session.write_checkpoint(simulation, section());
+    });
+    session.poll_stop_request(loop, [&](double wall) {
+        ProgressStatus st;
+        st.phase = "confinement";
+        st.step = simulation.step_count();
+        st.time = simulation.time();
+        session.progress().update(st, wall);
+    });
+    const LoopOutcome outcome = loop.run();
+    if (!outcome.interrupted())
+        session.progress().message(
+            fmt::format("confined in {} steps (walls within {:.2g} % of their targets)",
+                        state.steps, 100.0 * state.worst_relative_error));
+    return outcome;
+}
+
 ConfinementOutcome confine_specimen(Simulation& simulation, const ConfinementConfig& config,
                                     const std::function<int()>& stop_signal) {
     ConfinementState state = start_confinement(simulation, config);

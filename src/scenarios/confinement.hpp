@@ -11,6 +11,9 @@
 
 namespace hfdem {
 
+class RunSession;       // scenarios/run_session.hpp
+struct ScenarioSection; // io/checkpoint.hpp
+
 // The confinement phase (spec section 6): the left and bottom walls stay fixed, the
 // right and top ones become servo walls whose targets rise linearly over ramp_steps,
 // and the phase goes on until every wall's stress is within `tolerance` of its target
@@ -67,6 +70,16 @@ class ConfinementServo {
 // "confined" at equilibrium.
 void schedule_confinement(RunLoop& loop, Simulation& simulation, const ConfinementConfig& config,
                           ConfinementState& state);
+
+// The phase of a run (hydrofrac, permeability) on its own loop, from `state` as it is
+// (fresh or restored from a checkpoint): a checkpoint of `section()` whenever the session
+// has one due at an output interval, the progress line and the stop-request poll. Nothing
+// for an unconfined case, or one whose confinement had converged when it was
+// checkpointed. Says how it ended unless interrupted.
+LoopOutcome run_confinement_phase(Simulation& simulation, const ConfinementConfig& config,
+                                  std::int64_t output_interval, ConfinementState& state,
+                                  RunSession& session,
+                                  const std::function<ScenarioSection()>& section);
 
 // The whole phase on its own loop (a specimen set up for it, no checkpoints):
 // `stop_signal` is asked every stop_poll_steps steps (see RunOptions::stop_signal).

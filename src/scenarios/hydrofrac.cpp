@@ -106,35 +106,6 @@ std::unique_ptr<Simulation> start_hydrofrac(const CaseConfig& config, HydrofracR
     return std::move(specimen.simulation);
 }
 
-// The confinement phase (spec section 6) on the run loop, with periodic checkpoints.
-LoopOutcome confine(Simulation& sim, const CaseConfig& config, HydrofracRecorder& rec,
-                    RunSession& session) {
-    // Nothing to do for an unconfined case, or when resuming from a checkpoint written
-    // at the step the confinement converged.
-    if (!rec.confinement.active || rec.confinement.converged)
-        return {};
-    const ConfinementServo approach(sim, config.confinement);
-    RunLoop loop([&] { sim.step(); }, [&] { return sim.step_count(); });
-    schedule_confinement(loop, sim, config.confinement, rec.confinement);
-    loop.after_step(every_steps(config.output.interval_steps), [&] {
-        if (!loop.stopping() && session.checkpoint_due(sim.step_count()))
-            session.write_checkpoint(sim, hydrofrac_section(rec, sim.step_count()));
-    });
-    session.poll_stop_request(loop, [&](double wall) {
-        ProgressStatus st;
-        st.phase = "confinement";
-        st.step = sim.step_count();
-        st.time = sim.time();
-        session.progress().update(st, wall);
-    });
-    const LoopOutcome outcome = loop.run();
-    if (!outcome.interrupted() && rec.confinement.steps > 0)
-        session.progress().message(
-            fmt::format("confined in {} steps (walls within {:.2g} % of their targets)",
-                        rec.confinement.steps, 100.0 * rec.confinement.worst_relative_error));
-    return outcome;
-}
-
 // The fluid on (spec section 6) and the borehole pumped at Q_in = R V_b / K_f: the
 // moment before injection (snapshot, stress map, Kirsch), the first sample, the
 // detectors started.
@@ -301,7 +272,9 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     };
 
     if (rec.phase == HydrofracPhase::confinement) {
-        const LoopOutcome outcome = confine(sim, config, rec, session);
+        const LoopOutcome outcome = run_confinement_phase(
+            sim, config.confinement, config.output.interval_steps, rec.confinement, session,
+            [&] { return hydrofrac_section(rec, sim.step_count()); });
         if (outcome.interrupted()) {
             interrupted(outcome);
             return confinement_partial_result(config, sim, rec, end);

@@ -73,22 +73,9 @@ class PermeabilityRun {
 
     // Phase 0 (spec section 6): the servo walls to the confining stresses, if any.
     LoopOutcome confine() {
-        // Nothing to do unconfined, or resumed at the step the confinement converged.
-        if (!rec_.confinement.active || rec_.confinement.converged)
-            return {};
-        const ConfinementServo approach(sim_, config_.confinement);
-        RunLoop loop([&] { sim_.step(); }, [&] { return sim_.step_count(); });
-        schedule_confinement(loop, sim_, config_.confinement, rec_.confinement);
-        loop.after_step(every_steps(config_.output.interval_steps), [&] {
-            if (!loop.stopping())
-                checkpoint_if_due();
-        });
-        session_.poll_stop_request(loop);
-        const LoopOutcome outcome = loop.run();
-        if (!outcome.interrupted())
-            say(fmt::format("confined in {} steps (walls within {:.2g} % of their targets)",
-                            rec_.confinement.steps, 100.0 * rec_.confinement.worst_relative_error));
-        return outcome;
+        return run_confinement_phase(sim_, config_.confinement, config_.output.interval_steps,
+                                     rec_.confinement, session_,
+                                     [&] { return permeability_section(rec_); });
     }
 
     // The fluid on, every domain saturated at 0 Pa, E26's geometry (the walls' lengths
