@@ -670,11 +670,15 @@ CaseSchema make_schema() {
         [](auto& c) -> auto& { return c.damping.beta; }));
     k.push_back(choice<DashpotScheme>(
         "damping.scheme",
-        {{"semi_implicit", DashpotScheme::semi_implicit}, {"lagged", DashpotScheme::lagged}},
+        {{"semi_implicit", DashpotScheme::semi_implicit},
+         {"lagged", DashpotScheme::lagged},
+         {"pairwise_implicit", DashpotScheme::pairwise_implicit}},
         optional_key(),
-        "Integration of the dashpots: their pull on each spin on the new spin (the "
-        "spins no longer limit the step, which grows several times) or all on the "
-        "lagged velocity (the plain explicit scheme and its small step).",
+        "Integration of the dashpots: semi_implicit takes their pull on each spin on "
+        "the new spin (the spins no longer limit the step, which grows several "
+        "times); lagged puts all on the lagged velocity (the plain explicit scheme "
+        "and its small step); pairwise_implicit applies each pair's dashpots by "
+        "backward Euler after the springs (no dashpot limits the step).",
         [](auto& c) -> auto& { return c.damping.scheme; }));
 
     // [loading]

@@ -1,6 +1,7 @@
 #include "mechanics/bond_law.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace hfdem {
 
@@ -34,7 +35,8 @@ Bond make_bond(int i, int j, double distance, const PairSprings& springs) {
     return bond;
 }
 
-PairForce evaluate_bond(Bond& bond, const PairKinematics& k, double dt) {
+PairForce evaluate_bond(Bond& bond, const PairKinematics& k, double dt,
+                        DashpotLink* deferred_dashpots) {
     const double half_distance = 0.5 * k.distance; // the d/2 lever of E6 [choice]
     // v_s = (v_j - v_i) . s - (d/2)(omega_i + omega_j)
     const double shear_velocity = k.sliding_velocity - half_distance * (k.spin_i + k.spin_j);
@@ -43,8 +45,15 @@ PairForce evaluate_bond(Bond& bond, const PairKinematics& k, double dt) {
     bond.shear_force += bond.shear_stiffness * shear_velocity * dt;                // E6
     bond.moment += bond.rotational_stiffness * (k.spin_j - k.spin_i) * dt;         // E7
 
-    const double fn = bond.normal_force - bond.normal_damping * k.normal_velocity; // E13
-    const double fs = bond.shear_force + bond.shear_damping * shear_velocity;      // E13
+    double fn = bond.normal_force, fs = bond.shear_force;
+    if (deferred_dashpots != nullptr) {
+        *deferred_dashpots = {k.normal,           half_distance,
+                              half_distance,      bond.normal_damping,
+                              bond.shear_damping, -std::numeric_limits<double>::infinity()};
+    } else {
+        fn -= bond.normal_damping * k.normal_velocity; // E13
+        fs += bond.shear_damping * shear_velocity;     // E13
+    }
     const Vec2 s = perp(k.normal);
     PairForce out;
     out.force_on_j = fn * k.normal - fs * s;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "mechanics/dashpot_sweep.hpp"
 #include "mechanics/pair_force.hpp"
 #include "model/bonds.hpp"
 #include "model/material.hpp"
@@ -26,7 +27,10 @@ Bond make_bond(int i, int j, double distance, const PairSprings& springs);
 // The bond law of spec section 2, one explicit step: updates the spring state of
 // `bond` (F_n total form, F_s and M_theta incremental over dt with the lagged
 // velocities) and returns spring + dashpot forces with the conventions of section 2.
-PairForce evaluate_bond(Bond& bond, const PairKinematics& k, double dt);
+// With `deferred_dashpots` the returned forces are the springs' alone and the dashpots
+// (E13) go into *deferred_dashpots, for the pairwise-implicit sweep (dashpot_sweep.hpp).
+PairForce evaluate_bond(Bond& bond, const PairKinematics& k, double dt,
+                        DashpotLink* deferred_dashpots = nullptr);
 
 // Stresses on the bond's cross-section (E8), spring forces only.
 struct BondStress {

@@ -13,37 +13,57 @@ struct ContactForces {
     double shear;
 };
 
+// With `deferred` the dashpots are left out and their damping constants (those acting in
+// this state) written to deferred->normal_damping / shear_damping / normal_force_floor.
 ContactForces frictional_forces(ContactSpringState& c, double overlap, double normal_velocity,
-                                double shear_velocity, double friction, double dt) {
+                                double shear_velocity, double friction, double dt,
+                                DashpotLink* deferred) {
     c.normal_force = c.normal_stiffness * overlap;
     // No tension: the total normal force (spring + dashpot) is never negative.
-    const double fn = std::max(0.0, c.normal_force - c.normal_damping * normal_velocity);
+    const double fn = deferred != nullptr
+                          ? c.normal_force
+                          : std::max(0.0, c.normal_force - c.normal_damping * normal_velocity);
     c.shear_force += c.shear_stiffness * shear_velocity * dt;
     const double limit = friction * c.normal_force;
     double fs;
-    if (std::abs(c.shear_force) >= limit) {
+    const bool sliding = std::abs(c.shear_force) >= limit;
+    if (sliding) {
         // Sliding: the spring force sits at the Coulomb limit, no shear dashpot.
         c.shear_force = std::copysign(limit, c.shear_force);
         fs = c.shear_force;
     } else {
-        fs = c.shear_force + c.shear_damping * shear_velocity;
+        fs = c.shear_force + (deferred != nullptr ? 0.0 : c.shear_damping * shear_velocity);
+    }
+    if (deferred != nullptr) {
+        deferred->normal_damping = c.normal_damping;
+        deferred->shear_damping = sliding ? 0.0 : c.shear_damping;
+        deferred->normal_force_floor = -c.normal_force;
     }
     return {fn, fs};
 }
 } // namespace
 
 PairForce evaluate_contact(ContactSpringState c, const PairKinematics& k, double radius_i,
-                           double radius_j, double friction, double dt) {
+                           double radius_j, double friction, double dt,
+                           DashpotLink* deferred_dashpots) {
     const double overlap = radius_i + radius_j - k.distance;
     if (overlap <= 0.0) {
         c.shear_force = 0.0;
         c.normal_force = 0.0;
+        if (deferred_dashpots != nullptr)
+            *deferred_dashpots = DashpotLink{};
         return {};
     }
     const double lever_i = radius_i - 0.5 * overlap;
     const double lever_j = radius_j - 0.5 * overlap;
     const double shear_velocity = k.sliding_velocity - (lever_i * k.spin_i + lever_j * k.spin_j);
-    const auto f = frictional_forces(c, overlap, k.normal_velocity, shear_velocity, friction, dt);
+    if (deferred_dashpots != nullptr) {
+        deferred_dashpots->normal = k.normal;
+        deferred_dashpots->lever_i = lever_i;
+        deferred_dashpots->lever_j = lever_j;
+    }
+    const auto f = frictional_forces(c, overlap, k.normal_velocity, shear_velocity, friction, dt,
+                                     deferred_dashpots);
     PairForce out;
     out.force_on_j = f.normal * k.normal - f.shear * perp(k.normal);
     out.moment_i = lever_i * f.shear;
@@ -53,10 +73,12 @@ PairForce evaluate_contact(ContactSpringState c, const PairKinematics& k, double
 
 PairForce evaluate_wall_contact(ContactSpringState c, double overlap, Vec2 normal,
                                 Vec2 relative_velocity, double spin, double radius, double friction,
-                                double dt) {
+                                double dt, DashpotLink* deferred_dashpots) {
     if (overlap <= 0.0) {
         c.shear_force = 0.0;
         c.normal_force = 0.0;
+        if (deferred_dashpots != nullptr)
+            *deferred_dashpots = DashpotLink{};
         return {};
     }
     // The wall plays particle i (at rest, infinitely heavy), the particle plays j:
@@ -64,7 +86,13 @@ PairForce evaluate_wall_contact(ContactSpringState c, double overlap, Vec2 norma
     const double lever = radius - overlap;
     const double shear_velocity = dot(relative_velocity, perp(normal)) - lever * spin;
     const double normal_velocity = dot(relative_velocity, normal);
-    const auto f = frictional_forces(c, overlap, normal_velocity, shear_velocity, friction, dt);
+    if (deferred_dashpots != nullptr) {
+        deferred_dashpots->normal = normal;
+        deferred_dashpots->lever_i = 0.0;
+        deferred_dashpots->lever_j = lever;
+    }
+    const auto f = frictional_forces(c, overlap, normal_velocity, shear_velocity, friction, dt,
+                                     deferred_dashpots);
     PairForce out;
     out.force_on_j = f.normal * normal - f.shear * perp(normal);
     out.moment_j = lever * f.shear;

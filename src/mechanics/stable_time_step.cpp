@@ -83,12 +83,19 @@ double stable_time_step(const Particles& particles, const std::vector<CouplingSt
     }
     double dt = infinite;
     for (const auto& r : rows) {
-        if (scheme == DashpotScheme::lagged) {
+        switch (scheme) {
+        case DashpotScheme::lagged:
             dt = std::min(dt, mode_limit(r.stiffness_translation, r.damping_translation));
             dt = std::min(dt, mode_limit(r.stiffness_rotation, r.damping_rotation));
-        } else {
+            break;
+        case DashpotScheme::semi_implicit:
             dt = std::min(dt, mode_limit(r.stiffness_translation, r.split_damping_translation));
             dt = std::min(dt, mode_limit(r.stiffness_rotation, 0.0));
+            break;
+        case DashpotScheme::pairwise_implicit: // no dashpot limits the step
+            dt = std::min(dt, mode_limit(r.stiffness_translation, 0.0));
+            dt = std::min(dt, mode_limit(r.stiffness_rotation, 0.0));
+            break;
         }
     }
     return dt;

@@ -47,7 +47,9 @@ inline DashpotSplit dashpot_split(double normal_damping, double shear_damping) {
 // The result carries no safety factor. For the semi-implicit dashpot scheme
 // (docs/damping-and-time-step.md) the spins' dashpots drop out of the limit (they are
 // unconditionally stable), and the translations' g is the block-Gershgorin row sum of
-// max(C_n, f_t C_s) on the translations alone.
+// max(C_n, f_t C_s) on the translations alone. For the pairwise-implicit scheme no
+// dashpot enters (g = 0): the springs' undamped limit 2 / w, which the implicit
+// dashpots only widen (for one mode, (dt w)^2 < 4 + 2 dt c/m).
 double stable_time_step(const Particles& particles, const std::vector<CouplingStiffness>& couplings,
                         DashpotScheme scheme);
 

@@ -30,6 +30,10 @@ enum class DashpotScheme {
     // All dashpots on the lagged velocity v(n - 1/2): the plain explicit scheme, whose
     // step the shear dashpots on the spins limit (spec section 5).
     lagged,
+    // Springs explicit, then a sweep over the pairs applying each pair's dashpots by
+    // backward Euler on the pair alone (Shardlow's splitting; dashpot_sweep.hpp): no
+    // dashpot limits the step, momentum stays exact.
+    pairwise_implicit,
 };
 
 // Viscous dashpots (E13).

@@ -58,7 +58,9 @@ void Simulation::bond_touching_pairs(double tolerance) {
             make_bond(i, j, norm(particles_.position[b] - particles_.position[a]), springs));
     }
     bond_incidence_.build(particles_.size(), bonds_);
+    bond_sweep_order_.build(particles_.size(), bonds_);
     bond_forces_.assign(bonds_.size(), PairForce{});
+    bond_dashpots_.assign(bonds_.size(), DashpotLink{});
     build_bonded_partners();
     neighbours_stale_ = true;
 }
@@ -235,6 +237,7 @@ void Simulation::rebuild_neighbours() {
     }
     contact_incidence_.build(n, contacts_);
     contact_forces_.resize(contacts_.size());
+    contact_dashpots_.resize(contacts_.size());
 
     // Wall candidates, sorted by (particle, side), history carried the same way.
     WallContacts& previous_walls = previous_wall_contacts_;
@@ -265,6 +268,7 @@ void Simulation::rebuild_neighbours() {
         }
     }
     wall_contact_forces_.resize(wall_contacts_.size());
+    wall_dashpots_.resize(wall_contacts_.size());
 
     position_at_rebuild_ = particles_.position;
     wall_position_at_rebuild_.resize(4);
@@ -339,6 +343,10 @@ void Simulation::compute_bond_forces() {
     const double* __restrict radius = particles_.radius.data();
     Bond* __restrict bonds = bonds_.data();
     PairForce* __restrict forces = bond_forces_.data();
+    // The pairwise-implicit scheme defers the dashpots to the sweep (null otherwise).
+    DashpotLink* __restrict dashpots =
+        parameters_.damping.scheme == DashpotScheme::pairwise_implicit ? bond_dashpots_.data()
+                                                                       : nullptr;
 #pragma omp parallel if (count >= parameters_.parallel_min_items)
     {
         auto& broken = broken_by_thread_[static_cast<std::size_t>(omp_get_thread_num())];
@@ -349,21 +357,24 @@ void Simulation::compute_bond_forces() {
             const PairKinematics kin = pair_kinematics(position[i], position[j], velocity[i],
                                                        velocity[j], spin[i], spin[j]);
             PairForce& out = forces[k];
+            DashpotLink* link = dashpots != nullptr ? dashpots + k : nullptr;
             if (!bond.intact) {
                 // A broken bond is an unbonded frictional contact of the same pair.
                 out = evaluate_contact({bond.normal_stiffness, bond.shear_stiffness,
                                         bond.normal_damping, bond.shear_damping, bond.shear_force,
                                         bond.normal_force},
-                                       kin, radius[i], radius[j], friction, dt);
+                                       kin, radius[i], radius[j], friction, dt, link);
                 continue;
             }
-            out = evaluate_bond(bond, kin, dt);
+            out = evaluate_bond(bond, kin, dt, link);
             if (failure_criterion(bond.normal_force, bond.shear_force, bond_area(bond, t),
                                   strength)) {
                 // Broken at this evaluation: no force this step, the record keeps the
                 // spring forces at failure for the crack catalogue.
                 bond.intact = false;
                 out = PairForce{};
+                if (link != nullptr)
+                    *link = DashpotLink{};
                 broken.push_back(static_cast<std::int32_t>(k));
             }
         }
@@ -374,9 +385,11 @@ void Simulation::compute_contact_forces() {
     const double friction = parameters_.rock.friction;
     const auto count = static_cast<std::int64_t>(contacts_.size());
     const Particles& P = particles_;
+    const bool deferred = parameters_.damping.scheme == DashpotScheme::pairwise_implicit;
 #pragma omp parallel for schedule(static) if (count >= parameters_.parallel_min_items)
     for (std::int64_t k = 0; k < count; ++k) {
         Contact& c = contacts_[static_cast<std::size_t>(k)];
+        DashpotLink* link = deferred ? &contact_dashpots_[static_cast<std::size_t>(k)] : nullptr;
         const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
         const Vec2 delta = P.position[j] - P.position[i];
         const double reach = P.radius[i] + P.radius[j];
@@ -384,6 +397,8 @@ void Simulation::compute_contact_forces() {
             c.shear_force = 0.0;
             c.normal_force = 0.0;
             contact_forces_[static_cast<std::size_t>(k)] = PairForce{};
+            if (link != nullptr)
+                *link = DashpotLink{};
             continue;
         }
         const PairKinematics kin = pair_kinematics(P.position[i], P.position[j], P.velocity[i],
@@ -391,7 +406,7 @@ void Simulation::compute_contact_forces() {
         contact_forces_[static_cast<std::size_t>(k)] =
             evaluate_contact({c.normal_stiffness, c.shear_stiffness, c.normal_damping,
                               c.shear_damping, c.shear_force, c.normal_force},
-                             kin, P.radius[i], P.radius[j], friction, dt_);
+                             kin, P.radius[i], P.radius[j], friction, dt_, link);
     }
 }
 
@@ -401,6 +416,7 @@ void Simulation::compute_wall_forces() {
         wall.shear_force = 0.0;
     }
     const double friction = parameters_.wall.friction;
+    const bool deferred = parameters_.damping.scheme == DashpotScheme::pairwise_implicit;
     for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
         WallContact& c = wall_contacts_[k];
         const auto p = static_cast<std::size_t>(c.particle);
@@ -409,11 +425,11 @@ void Simulation::compute_wall_forces() {
         const double overlap =
             particles_.radius[p] - distance_from_wall(c.side, wall, particles_.position[p]);
         const Vec2 wall_velocity = wall.inward_velocity * normal;
-        const PairForce f =
-            evaluate_wall_contact({c.normal_stiffness, c.shear_stiffness, c.normal_damping,
-                                   c.shear_damping, c.shear_force, c.normal_force},
-                                  overlap, normal, particles_.velocity[p] - wall_velocity,
-                                  particles_.spin[p], particles_.radius[p], friction, dt_);
+        const PairForce f = evaluate_wall_contact(
+            {c.normal_stiffness, c.shear_stiffness, c.normal_damping, c.shear_damping,
+             c.shear_force, c.normal_force},
+            overlap, normal, particles_.velocity[p] - wall_velocity, particles_.spin[p],
+            particles_.radius[p], friction, dt_, deferred ? &wall_dashpots_[k] : nullptr);
         wall_contact_forces_[k] = f;
         wall.normal_force += dot(f.force_on_j, normal);
         wall.shear_force += dot(f.force_on_j, perp(normal));
@@ -469,6 +485,10 @@ void Simulation::integrate_particles() {
     // share onto v(n + 1/2) in the semi-implicit scheme (update_integration_gains).
     if (integration_gains_stale_)
         update_integration_gains();
+    if (parameters_.damping.scheme == DashpotScheme::pairwise_implicit) {
+        integrate_with_dashpot_sweep();
+        return;
+    }
     const auto n = static_cast<std::int64_t>(particles_.size());
     Particles& P = particles_;
     const double dt = dt_;
@@ -484,6 +504,96 @@ void Simulation::integrate_particles() {
         P.position[p] += dt * P.velocity[p];
         P.rotation[p] += dt * P.spin[p];
         max_drift = std::max(max_drift, norm_squared(P.position[p] - position_at_rebuild_[p]));
+    }
+    if (max_drift > limit)
+        neighbours_stale_ = true;
+}
+
+void Simulation::integrate_with_dashpot_sweep() {
+    // Shardlow's splitting (docs/damping-and-time-step.md): the springs' (and the fluid's)
+    // forces give v* = v(n-1/2) + dt F / m; each pair's dashpots are then applied by
+    // backward Euler on the pair alone, pair after pair (bonds colour by colour: within a
+    // colour no two share a particle, so the threads never touch the same particle and
+    // the result does not depend on their number; then the touching contacts and the
+    // wall contacts in list order); the positions move with the result, v(n+1/2).
+    const auto n = static_cast<std::int64_t>(particles_.size());
+    Vec2* __restrict velocity = particles_.velocity.data();
+    double* __restrict spin = particles_.spin.data();
+    Vec2* __restrict position = particles_.position.data();
+    double* __restrict rotation = particles_.rotation.data();
+    const Vec2* __restrict force = particles_.force.data();
+    const double* __restrict moment = particles_.moment.data();
+    const double* __restrict gain_t = translation_gain_.data();
+    const double* __restrict gain_r = rotation_gain_.data();
+    const Vec2* __restrict reference = position_at_rebuild_.data();
+    const Bond* __restrict bonds = bonds_.data();
+    const DashpotLink* __restrict bond_links = bond_dashpots_.data();
+    PairForce* __restrict bond_forces = bond_forces_.data();
+    const std::int32_t* __restrict order = bond_sweep_order_.order.data();
+    const std::size_t colours = bond_sweep_order_.colour_count();
+    const double dt = dt_;
+    const double limit = 0.25 * parameters_.neighbour_skin * parameters_.neighbour_skin;
+    const auto apply_pair = [&](std::int32_t a, std::int32_t b, const DashpotLink& link,
+                                PairForce& out) {
+        if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
+            return;
+        const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
+        const PairForce f =
+            apply_pair_dashpots(link, {gain_t[i], gain_r[i]}, {gain_t[j], gain_r[j]}, velocity[i],
+                                velocity[j], spin[i], spin[j]);
+        out.force_on_j += f.force_on_j;
+        out.moment_i += f.moment_i;
+        out.moment_j += f.moment_j;
+    };
+    double max_drift = 0.0;
+#pragma omp parallel if (n >= parameters_.parallel_min_items)
+    {
+#pragma omp for schedule(static)
+        for (std::int64_t q = 0; q < n; ++q) {
+            velocity[q] += gain_t[q] * force[q];
+            spin[q] += gain_r[q] * moment[q];
+        }
+        for (std::size_t c = 0; c < colours; ++c) {
+            const std::int64_t begin = bond_sweep_order_.colour_offsets[c];
+            const std::int64_t end = bond_sweep_order_.colour_offsets[c + 1];
+#pragma omp for schedule(static)
+            for (std::int64_t q = begin; q < end; ++q) {
+                const auto k = static_cast<std::size_t>(order[q]);
+                apply_pair(bonds[k].i, bonds[k].j, bond_links[k], bond_forces[k]);
+            }
+        }
+#pragma omp single
+        {
+            for (const std::int32_t k : bond_sweep_order_.serial) {
+                const auto b = static_cast<std::size_t>(k);
+                apply_pair(bonds[b].i, bonds[b].j, bond_links[b], bond_forces[b]);
+            }
+            for (std::size_t k = 0; k < contacts_.size(); ++k)
+                apply_pair(contacts_[k].i, contacts_[k].j, contact_dashpots_[k],
+                           contact_forces_[k]);
+            for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+                const DashpotLink& link = wall_dashpots_[k];
+                if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
+                    continue;
+                const WallContact& c = wall_contacts_[k];
+                const auto p = static_cast<std::size_t>(c.particle);
+                Wall& wall = walls_[c.side];
+                const Vec2 normal = inward_normal(c.side);
+                const PairForce f =
+                    apply_wall_dashpots(link, {gain_t[p], gain_r[p]}, wall.inward_velocity * normal,
+                                        velocity[p], spin[p]);
+                wall_contact_forces_[k].force_on_j += f.force_on_j;
+                wall_contact_forces_[k].moment_j += f.moment_j;
+                wall.normal_force += dot(f.force_on_j, normal);
+                wall.shear_force += dot(f.force_on_j, perp(normal));
+            }
+        }
+#pragma omp for schedule(static) reduction(max : max_drift)
+        for (std::int64_t q = 0; q < n; ++q) {
+            position[q] += dt * velocity[q];
+            rotation[q] += dt * spin[q];
+            max_drift = std::max(max_drift, norm_squared(position[q] - reference[q]));
+        }
     }
     if (max_drift > limit)
         neighbours_stale_ = true;

@@ -2,6 +2,7 @@
 
 #include "fluid/fluid_coupling.hpp"
 #include "fracture/crack.hpp"
+#include "mechanics/dashpot_sweep.hpp"
 #include "mechanics/incidence.hpp"
 #include "mechanics/neighbour_grid.hpp"
 #include "mechanics/pair_force.hpp"
@@ -151,6 +152,8 @@ class Simulation {
     void gather_forces();
     void couple_fluid();
     void integrate_particles();
+    // The pairwise-implicit scheme's integration: springs' kick, the dashpot sweep, drift.
+    void integrate_with_dashpot_sweep();
     void move_walls();
     void record_broken_bonds();
 
@@ -173,6 +176,12 @@ class Simulation {
     std::vector<PairForce> bond_forces_;
     std::vector<PairForce> contact_forces_;
     std::vector<PairForce> wall_contact_forces_;
+    // The pairwise-implicit scheme: each interaction's dashpots as its force evaluation
+    // left them (indexed like the forces), and the bonds' parallel sweep order.
+    std::vector<DashpotLink> bond_dashpots_;
+    std::vector<DashpotLink> contact_dashpots_;
+    std::vector<DashpotLink> wall_dashpots_;
+    SweepOrder bond_sweep_order_;
     Incidence bond_incidence_;
     Incidence contact_incidence_;
     // Sorted bonded partners of every particle (CSR): such pairs never become contacts.

@@ -150,6 +150,10 @@ void Simulation::restore(const SimulationState& s, const FluidParameters* fluid)
     // rebuild_neighbours build them.
     const std::size_t n = particles_.size();
     bond_incidence_.build(n, bonds_);
+    bond_sweep_order_.build(n, bonds_);
+    bond_dashpots_.assign(bonds_.size(), DashpotLink{});
+    contact_dashpots_.assign(contacts_.size(), DashpotLink{});
+    wall_dashpots_.assign(wall_contacts_.size(), DashpotLink{});
     contact_incidence_.build(n, contacts_);
     build_bonded_partners();
     fluid_ = std::move(restored_fluid);

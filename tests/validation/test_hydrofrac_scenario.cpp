@@ -386,12 +386,12 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
         EXPECT_NO_THROW(hfdem::test::read_vtp(dir / "out" / e.file)) << e.file;
 }
 
-// Issue 5's check of the larger step: the semi-implicit dashpots (the default) at their
-// own automatic step against the plain lagged scheme at its small one, on the tiny case.
-// The tolerances: initiation and breakdown pressures within 1 %, crack counts within 25 %
-// (at least 3), the azimuth within 10 degrees. Measured on this case: see
-// docs/damping-and-time-step.md.
-TEST(HydrofracScenario, SemiImplicitDashpotsGiveThePlainSchemesResults) {
+// The checks of the larger steps: the semi-implicit dashpots and the pairwise-implicit
+// ones at their own automatic steps against the plain lagged scheme at its small one, on
+// the tiny case. The tolerances: initiation and breakdown pressures within 1 %, crack
+// counts within 25 % (at least 3), the azimuth within 10 degrees. Measured on this case:
+// see docs/damping-and-time-step.md.
+TEST(HydrofracScenario, LargerStepDashpotSchemesGiveThePlainSchemesResults) {
     const fs::path dir = hfdem::test::scratch_directory("hydrofrac", "dashpot-schemes");
     const auto run = [&](const std::string& name, const std::string& extra) {
         fs::create_directories(dir / name);
@@ -399,31 +399,36 @@ TEST(HydrofracScenario, SemiImplicitDashpotsGiveThePlainSchemesResults) {
         EXPECT_EQ(outcome.exit_code, 0) << outcome.output;
         return nlohmann::json::parse(read(dir / name / "out" / "summary.json"));
     };
-    const auto semi = run("semi-implicit", "");
     const auto lagged = run("lagged", "[damping]\nscheme = \"lagged\"\n");
     const auto number = [](const nlohmann::json& s, const char* key) {
         return s.at(key).get<double>();
     };
-    std::printf("[measured] tiny hydrofrac, semi-implicit vs lagged dashpots: dt %.3e vs %.3e "
-                "s (x %.2f), steps %.0f vs %.0f, initiation %.4f vs %.4f MPa, breakdown %.4f vs "
-                "%.4f MPa, cracks %.0f+%.0f vs %.0f+%.0f, azimuth %.1f vs %.1f deg\n",
-                number(semi, "time_step_s"), number(lagged, "time_step_s"),
-                number(semi, "time_step_s") / number(lagged, "time_step_s"), number(semi, "steps"),
-                number(lagged, "steps"), number(semi, "crack_initiation_pressure_mpa"),
-                number(lagged, "crack_initiation_pressure_mpa"),
-                number(semi, "breakdown_pressure_mpa"), number(lagged, "breakdown_pressure_mpa"),
-                number(semi, "cracks_tensile"), number(semi, "cracks_shear"),
-                number(lagged, "cracks_tensile"), number(lagged, "cracks_shear"),
-                number(semi, "fracture_azimuth_deg"), number(lagged, "fracture_azimuth_deg"));
-    EXPECT_GT(number(semi, "time_step_s"), 2.5 * number(lagged, "time_step_s"));
-    for (const char* key : {"crack_initiation_pressure_mpa", "breakdown_pressure_mpa"})
-        EXPECT_NEAR(number(semi, key), number(lagged, key), 0.01 * number(lagged, key)) << key;
-    for (const char* key : {"cracks_tensile", "cracks_shear"})
-        EXPECT_NEAR(number(semi, key), number(lagged, key),
-                    std::max(3.0, 0.25 * number(lagged, key)))
-            << key;
-    const double turn = std::fmod(
-        std::abs(number(semi, "fracture_azimuth_deg") - number(lagged, "fracture_azimuth_deg")),
-        180.0);
-    EXPECT_LT(std::min(turn, 180.0 - turn), 10.0); // axes: 179 and 1 degrees are 2 apart
+    for (const std::string scheme : {"semi_implicit", "pairwise_implicit"}) {
+        SCOPED_TRACE(scheme);
+        const auto large = run(scheme, "[damping]\nscheme = \"" + scheme + "\"\n");
+        std::printf(
+            "[measured] tiny hydrofrac, %s vs lagged dashpots: dt %.3e vs %.3e s (x %.2f), "
+            "steps %.0f vs %.0f, initiation %.4f vs %.4f MPa, breakdown %.4f vs %.4f MPa, "
+            "cracks %.0f+%.0f vs %.0f+%.0f, azimuth %.1f vs %.1f deg\n",
+            scheme.c_str(), number(large, "time_step_s"), number(lagged, "time_step_s"),
+            number(large, "time_step_s") / number(lagged, "time_step_s"), number(large, "steps"),
+            number(lagged, "steps"), number(large, "crack_initiation_pressure_mpa"),
+            number(lagged, "crack_initiation_pressure_mpa"),
+            number(large, "breakdown_pressure_mpa"), number(lagged, "breakdown_pressure_mpa"),
+            number(large, "cracks_tensile"), number(large, "cracks_shear"),
+            number(lagged, "cracks_tensile"), number(lagged, "cracks_shear"),
+            number(large, "fracture_azimuth_deg"), number(lagged, "fracture_azimuth_deg"));
+        EXPECT_GT(number(large, "time_step_s"),
+                  (scheme == "semi_implicit" ? 2.5 : 8.0) * number(lagged, "time_step_s"));
+        for (const char* key : {"crack_initiation_pressure_mpa", "breakdown_pressure_mpa"})
+            EXPECT_NEAR(number(large, key), number(lagged, key), 0.01 * number(lagged, key)) << key;
+        for (const char* key : {"cracks_tensile", "cracks_shear"})
+            EXPECT_NEAR(number(large, key), number(lagged, key),
+                        std::max(3.0, 0.25 * number(lagged, key)))
+                << key;
+        const double turn = std::fmod(std::abs(number(large, "fracture_azimuth_deg") -
+                                               number(lagged, "fracture_azimuth_deg")),
+                                      180.0);
+        EXPECT_LT(std::min(turn, 180.0 - turn), 10.0); // axes: 179 and 1 degrees are 2 apart
+    }
 }

@@ -86,9 +86,11 @@ TEST(MechanicsValidation, IsolatedClusterConservesMomentum) {
     // point), so linear and angular momentum stay at their initial values to round-off.
     // The semi-implicit dashpots integrate the spins with J + dt D: linear momentum is
     // exact, the angular momentum exact with that inertia, and the true one (with J)
-    // drifts by O(dt) while the spins relax.
-    for (DashpotScheme scheme : {DashpotScheme::lagged, DashpotScheme::semi_implicit}) {
-        const bool lagged = scheme == DashpotScheme::lagged;
+    // drifts by O(dt) while the spins relax. The pairwise-implicit dashpots are equal and
+    // opposite impulses at the contact point: both momenta exact with J.
+    for (DashpotScheme scheme :
+         {DashpotScheme::lagged, DashpotScheme::semi_implicit, DashpotScheme::pairwise_implicit}) {
+        const bool lagged = scheme != DashpotScheme::semi_implicit; // J is the inertia
         Simulation sim = model_a_cluster(40, 1.0, 21, scheme);
         randomize_velocities(sim.particles(), 0.05, 22);
         sim.set_time_step(0.5 * sim.stable_time_step());
@@ -116,8 +118,10 @@ TEST(MechanicsValidation, IsolatedClusterConservesMomentum) {
         }
         std::printf("[measured] %s dashpots, momentum drift over 5000 steps: linear %.2e, "
                     "angular %.2e (with J: %.2e) (relative to sum m|v|, sum m|x||v| + J|w|)\n",
-                    lagged ? "lagged" : "semi-implicit", worst_p / p_scale, worst_l / l_scale,
-                    worst_true_l / l_scale);
+                    scheme == DashpotScheme::lagged          ? "lagged"
+                    : scheme == DashpotScheme::semi_implicit ? "semi-implicit"
+                                                             : "pairwise-implicit",
+                    worst_p / p_scale, worst_l / l_scale, worst_true_l / l_scale);
         EXPECT_LE(worst_p, 1e-12 * p_scale);
         EXPECT_LE(worst_l, 1e-12 * l_scale);
         EXPECT_EQ(sim.intact_bond_count(), sim.bonds().size());
@@ -209,6 +213,23 @@ TEST(MechanicsValidation, SemiImplicitDashpotsNeverAddEnergy) {
     EXPECT_LT(damped.energy_ratio, 1e-2);
 }
 
+TEST(MechanicsValidation, PairwiseImplicitDashpotsNeverAddEnergy) {
+    const SingleThread serial;
+    // The same with the pairwise-implicit dashpots at half their own step (3-4 times the
+    // semi-implicit one): each pair's backward Euler update only takes kinetic energy.
+    const DampedDecay damped = damped_decay(DashpotScheme::pairwise_implicit);
+    const DampedDecay semi = damped_decay(DashpotScheme::semi_implicit);
+    std::printf("[measured] damped 30-disk cluster, pairwise-implicit dashpots at dt %.3e s "
+                "(%.2f x the semi-implicit step): E / E0 = %.2e after 20000 steps, %d of 100 "
+                "windows rose\n",
+                damped.time_step, damped.time_step / semi.time_step, damped.energy_ratio,
+                damped.rises);
+    EXPECT_GT(damped.time_step, 2.0 * semi.time_step);
+    EXPECT_FALSE(damped.exceeded_start);
+    EXPECT_EQ(damped.rises, 0);
+    EXPECT_LT(damped.energy_ratio, 1e-2);
+}
+
 TEST(MechanicsValidation, OneAndTwoThreadsBitIdentical) {
     // 300 bonded disks (model A radii) between four walls, right and top servo-controlled,
     // random velocities of 5 m/s: bonds break, contacts form, walls move. Every sum is
@@ -232,62 +253,66 @@ TEST(MechanicsValidation, OneAndTwoThreadsBitIdentical) {
     set(WallSide::bottom, y0 + 0.1e-3, WallControl::fixed, 0.0);
     set(WallSide::right, x1 - 0.1e-3, WallControl::servo, 10e6);
     set(WallSide::top, y1 - 0.1e-3, WallControl::servo, 5e6);
-    MechanicsParameters params = parameters(1.0, false);
-    params.servo.max_step = 0.01 * 0.5e-3;
-    params.parallel_min_items = 1; // every loop really splits across the threads
+    for (DashpotScheme scheme : {DashpotScheme::semi_implicit, DashpotScheme::pairwise_implicit}) {
+        SCOPED_TRACE(scheme == DashpotScheme::semi_implicit ? "semi-implicit"
+                                                            : "pairwise-implicit");
+        MechanicsParameters params = parameters(1.0, false, scheme);
+        params.servo.max_step = 0.01 * 0.5e-3;
+        params.parallel_min_items = 1; // every loop really splits across the threads
 
-    const auto run = [&](int threads) {
-        omp_set_num_threads(threads);
-        EXPECT_EQ(omp_get_max_threads(), threads);
-        Simulation sim(make_particles(disks, density, thickness), walls, params);
-        sim.bond_touching_pairs(1e-9);
-        randomize_velocities(sim.particles(), 5.0, 42);
-        sim.set_time_step(0.5 * sim.stable_time_step());
-        sim.run(400);
-        return sim;
-    };
-    const int original = omp_get_max_threads();
-    const Simulation one = run(1);
-    const Simulation two = run(2);
-    omp_set_num_threads(original);
+        const auto run = [&](int threads) {
+            omp_set_num_threads(threads);
+            EXPECT_EQ(omp_get_max_threads(), threads);
+            Simulation sim(make_particles(disks, density, thickness), walls, params);
+            sim.bond_touching_pairs(1e-9);
+            randomize_velocities(sim.particles(), 5.0, 42);
+            sim.set_time_step(0.5 * sim.stable_time_step());
+            sim.run(400);
+            return sim;
+        };
+        const int original = omp_get_max_threads();
+        const Simulation one = run(1);
+        const Simulation two = run(2);
+        omp_set_num_threads(original);
 
-    ASSERT_GT(one.cracks().size(), 0u); // the run did exercise breakage
-    ASSERT_LT(one.intact_bond_count(), one.bonds().size());
-    std::printf("[measured] determinism run: %zu cracks, %zu of %zu bonds intact, %zu "
-                "contacts, %zu wall contacts\n",
-                one.cracks().size(), one.intact_bond_count(), one.bonds().size(),
-                one.contacts().size(), one.wall_contacts().size());
-    const auto& a = one.particles();
-    const auto& b = two.particles();
-    ASSERT_EQ(a.size(), b.size());
-    int differences = 0;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        differences += !(a.position[k] == b.position[k]) + !(a.velocity[k] == b.velocity[k]) +
-                       !(a.force[k] == b.force[k]) + (a.rotation[k] != b.rotation[k]) +
-                       (a.spin[k] != b.spin[k]) + (a.moment[k] != b.moment[k]);
+        ASSERT_GT(one.cracks().size(), 0u); // the run did exercise breakage
+        ASSERT_LT(one.intact_bond_count(), one.bonds().size());
+        std::printf("[measured] determinism run: %zu cracks, %zu of %zu bonds intact, %zu "
+                    "contacts, %zu wall contacts\n",
+                    one.cracks().size(), one.intact_bond_count(), one.bonds().size(),
+                    one.contacts().size(), one.wall_contacts().size());
+        const auto& a = one.particles();
+        const auto& b = two.particles();
+        ASSERT_EQ(a.size(), b.size());
+        int differences = 0;
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            differences += !(a.position[k] == b.position[k]) + !(a.velocity[k] == b.velocity[k]) +
+                           !(a.force[k] == b.force[k]) + (a.rotation[k] != b.rotation[k]) +
+                           (a.spin[k] != b.spin[k]) + (a.moment[k] != b.moment[k]);
+        }
+        ASSERT_EQ(one.bonds().size(), two.bonds().size());
+        for (std::size_t k = 0; k < one.bonds().size(); ++k) {
+            const Bond &p = one.bonds()[k], &q = two.bonds()[k];
+            differences += (p.normal_force != q.normal_force) + (p.shear_force != q.shear_force) +
+                           (p.moment != q.moment) + (p.intact != q.intact);
+        }
+        ASSERT_EQ(one.contacts().size(), two.contacts().size());
+        for (std::size_t k = 0; k < one.contacts().size(); ++k) {
+            const Contact &p = one.contacts()[k], &q = two.contacts()[k];
+            differences += (p.i != q.i) + (p.j != q.j) + (p.normal_force != q.normal_force) +
+                           (p.shear_force != q.shear_force);
+        }
+        ASSERT_EQ(one.cracks().size(), two.cracks().size());
+        for (std::size_t k = 0; k < one.cracks().size(); ++k) {
+            const Crack &p = one.cracks()[k], &q = two.cracks()[k];
+            differences += (p.bond != q.bond) + (p.step != q.step) + (p.energy != q.energy) +
+                           !(p.position == q.position);
+        }
+        for (WallSide side : all_wall_sides)
+            differences += (one.walls()[side].position != two.walls()[side].position) +
+                           (one.walls()[side].normal_force != two.walls()[side].normal_force);
+        EXPECT_EQ(differences, 0);
     }
-    ASSERT_EQ(one.bonds().size(), two.bonds().size());
-    for (std::size_t k = 0; k < one.bonds().size(); ++k) {
-        const Bond &p = one.bonds()[k], &q = two.bonds()[k];
-        differences += (p.normal_force != q.normal_force) + (p.shear_force != q.shear_force) +
-                       (p.moment != q.moment) + (p.intact != q.intact);
-    }
-    ASSERT_EQ(one.contacts().size(), two.contacts().size());
-    for (std::size_t k = 0; k < one.contacts().size(); ++k) {
-        const Contact &p = one.contacts()[k], &q = two.contacts()[k];
-        differences += (p.i != q.i) + (p.j != q.j) + (p.normal_force != q.normal_force) +
-                       (p.shear_force != q.shear_force);
-    }
-    ASSERT_EQ(one.cracks().size(), two.cracks().size());
-    for (std::size_t k = 0; k < one.cracks().size(); ++k) {
-        const Crack &p = one.cracks()[k], &q = two.cracks()[k];
-        differences += (p.bond != q.bond) + (p.step != q.step) + (p.energy != q.energy) +
-                       !(p.position == q.position);
-    }
-    for (WallSide side : all_wall_sides)
-        differences += (one.walls()[side].position != two.walls()[side].position) +
-                       (one.walls()[side].normal_force != two.walls()[side].normal_force);
-    EXPECT_EQ(differences, 0);
 }
 
 TEST(MechanicsValidation, ServoWallsHoldTargetStresses) {

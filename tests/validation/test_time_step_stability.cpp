@@ -527,3 +527,114 @@ TEST(TimeStepSemiImplicit, PairFollowsTheExactDampedModesToFirstOrder) {
     EXPECT_LT(semi_small.normal, 1.5 * lagged.normal);
     EXPECT_LT(semi_small.shear, 1.5 * lagged.shear);
 }
+
+// Pairwise-implicit dashpots (docs/damping-and-time-step.md): the springs explicit, each
+// pair's dashpots by backward Euler after them. The estimate leaves every dashpot out;
+// the one-step map must be stable there at any damping, and the step must be several
+// times the semi-implicit scheme's.
+
+TEST(TimeStepPairwiseImplicit, EqualPairIsStableAtTheEstimateForAnyDamping) {
+    const SingleThread serial;
+    const double r = 1e-3;
+    const double m = density * pi * r * r * thickness, kn = 66e9;
+    const std::vector<Disk> pair{{{0.0, 0.0}, r}, {{2.0 * r, 0.0}, r}};
+    Simulation undamped = make_cluster(pair, 0.0, 0.25e-3, DashpotScheme::pairwise_implicit).rest;
+    const double undamped_estimate = undamped.stable_time_step();
+    for (double beta : {0.0, 1.0, 5.0}) {
+        const Cluster pairwise =
+            make_cluster(pair, beta, 0.25e-3, DashpotScheme::pairwise_implicit);
+        const Cluster semi = make_cluster(pair, beta, 0.25e-3, DashpotScheme::semi_implicit);
+        Simulation copy = pairwise.rest, semi_copy = semi.rest;
+        const double estimate = copy.stable_time_step();
+        const double semi_estimate = semi_copy.stable_time_step();
+        const Spectrum at_estimate = spectrum(pairwise, estimate);
+        const Spectrum semi_there = spectrum(semi, estimate);
+        std::printf("[measured] equal pair, pairwise-implicit, beta = %.0f: estimate %.6f "
+                    "sqrt(m/k_n) = %.2f x the semi-implicit scheme's, spectral radius there "
+                    "%.15f (the semi-implicit scheme's %.6f)\n",
+                    beta, estimate / std::sqrt(m / kn), estimate / semi_estimate,
+                    at_estimate.radius, semi_there.radius);
+        // The undamped springs' estimate whatever beta (0.835 sqrt(m/k_n), below the true
+        // 1.10096 of the shear mode, TimeStep.EqualPairCriticalStepMatchesModalAnalysis).
+        EXPECT_EQ(estimate, undamped_estimate);
+        EXPECT_LE(at_estimate.radius, 1.0 + stability_tolerance);
+        if (beta > 0.0) {
+            EXPECT_GT(semi_there.radius, 1.01) << "the semi-implicit scheme should fail here";
+        }
+    }
+}
+
+namespace {
+
+void check_pairwise_cluster(const char* name, const std::vector<Disk>& disks, double min_gain) {
+    const Cluster semi = make_cluster(disks, 1.0, 0.25e-3, DashpotScheme::semi_implicit);
+    const Cluster pairwise = make_cluster(disks, 1.0, 0.25e-3, DashpotScheme::pairwise_implicit);
+    Simulation a = semi.rest, b = pairwise.rest;
+    const double semi_estimate = a.stable_time_step();
+    const double estimate = b.stable_time_step();
+    const Spectrum at_estimate = spectrum(pairwise, estimate);
+    const double critical = critical_step(pairwise, estimate);
+    const double unit = natural_time(pairwise);
+    std::printf("[measured] %s, pairwise-implicit: dt_auto = %.4e s = %.4f sqrt(m_min/k_max) = "
+                "%.2f x the semi-implicit scheme's %.4e s; spectral radius there %.15f; true "
+                "critical = %.4e s = critical / dt_auto %.3f\n",
+                name, estimate, estimate / unit, estimate / semi_estimate, semi_estimate,
+                at_estimate.radius, critical, critical / estimate);
+    EXPECT_LE(at_estimate.radius, 1.0 + stability_tolerance);
+    EXPECT_LT(at_estimate.invariance, 1e-9);
+    EXPECT_LE(estimate, critical);
+    EXPECT_GT(estimate / semi_estimate, min_gain) << "the scheme should allow a larger step";
+}
+
+} // namespace
+
+// The gain over the semi-implicit step (measured 1.98 and 2.93 on the model A clusters,
+// 3.86 on model B's) is the springs' own limit over that of the translational dashpots;
+// the true critical step is a further 2.1-3.0 times the estimate.
+TEST(TimeStepPairwiseImplicit, AutomaticStepIsStableForModelAClusters) {
+    const SingleThread serial;
+    std::vector<double> radii = uniform_radii(15, 1.5e-3, 2.5e-3, 51);
+    for (std::size_t k = 2; k < radii.size(); k += 3)
+        radii[k] = 0.5e-3;
+    check_pairwise_cluster("model A, small among large", tangent_cluster(radii, 0.05e-3), 1.9);
+    check_pairwise_cluster("model A, uniform 0.5-2.5 mm",
+                           tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3), 2.8);
+}
+
+TEST(TimeStepPairwiseImplicit, AutomaticStepIsStableForModelBCluster) {
+    const SingleThread serial;
+    check_pairwise_cluster("model B, uniform 0.5-1.0 mm",
+                           tangent_cluster(uniform_radii(15, 0.5e-3, 1.0e-3, 53), 0.05e-3), 3.5);
+}
+
+TEST(TimeStepPairwiseImplicit, PairFollowsTheExactDampedModesToFirstOrder) {
+    const SingleThread serial;
+    // First order in dt like the other schemes: at its own automatic step (5.2 times the
+    // lagged one) the error over the transient stays bounded (measured 8 % normal, 24 %
+    // shear), it halves with the step, and at the lagged scheme's step the scheme is
+    // about as accurate as that one (1.2 % and 4.0 % against 4.9 % and 2.0 %).
+    const double r = 1e-3;
+    const std::vector<Disk> pair{{{0.0, 0.0}, r}, {{2.0 * r, 0.0}, r}};
+    Simulation lagged_probe = make_cluster(pair, 1.0).rest;
+    Simulation probe = make_cluster(pair, 1.0, 0.25e-3, DashpotScheme::pairwise_implicit).rest;
+    const double lagged_dt = 0.8 * lagged_probe.stable_time_step();
+    const double dt = 0.8 * probe.stable_time_step();
+    const ModeErrors lagged = pair_mode_errors(DashpotScheme::lagged, lagged_dt);
+    const ModeErrors own = pair_mode_errors(DashpotScheme::pairwise_implicit, dt);
+    const ModeErrors half = pair_mode_errors(DashpotScheme::pairwise_implicit, 0.5 * dt);
+    const ModeErrors quarter = pair_mode_errors(DashpotScheme::pairwise_implicit, 0.25 * dt);
+    const ModeErrors small = pair_mode_errors(DashpotScheme::pairwise_implicit, lagged_dt);
+    std::printf("[measured] pair modes, max error / peak (normal, shear): lagged at its dt_auto "
+                "%.2e s: %.3e, %.3e; pairwise-implicit at its dt_auto %.2e s: %.3e, %.3e; at "
+                "half: %.3e, %.3e; at a quarter: %.3e, %.3e; at the lagged dt_auto: %.3e, %.3e\n",
+                lagged_dt, lagged.normal, lagged.shear, dt, own.normal, own.shear, half.normal,
+                half.shear, quarter.normal, quarter.shear, small.normal, small.shear);
+    EXPECT_LT(own.normal, 0.5);
+    EXPECT_LT(own.shear, 0.5);
+    EXPECT_GT(half.normal / quarter.normal, 1.6);
+    EXPECT_LT(half.normal / quarter.normal, 2.6);
+    EXPECT_GT(half.shear / quarter.shear, 1.6);
+    EXPECT_LT(half.shear / quarter.shear, 2.6);
+    EXPECT_LT(small.normal, 1.5 * lagged.normal);
+    EXPECT_LT(small.shear, 2.5 * lagged.shear);
+}
