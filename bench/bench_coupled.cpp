@@ -30,9 +30,15 @@
 //   {"benchmark": "stage-fluid-B", "threads": T, "fraction_of_step": F,
 //    "fluid_seconds_per_step": ..., "topology_changes": ..., "max_aperture_m": ...,
 //    "dt_over_explicit_bound": ..., "parts_ms_per_step": {...}}
+//   {"benchmark": "time-to-solution-B", "threads": T, "time_step_s": dt,
+//    "steps_per_simulated_ms": 1e-3 / dt, "coupled_steps_per_s": S / median seconds,
+//    "minutes_per_100ms_of_injection": ...}  what a run of this model costs at the
+//                                           case's automatic step (the coupled rate)
 // and likewise for A.
-// Usage: bench_coupled [steps] [repeats] [models]   (models: "BA" (default), "B" or "A")
+// Usage: bench_coupled [steps] [repeats] [models] [dashpot scheme]
+//   (models: "BA" (default), "B" or "A"; scheme: the default or e.g. semi_implicit)
 #include "io/case_config.hpp"
+#include "model_b_specimen.hpp"
 #include "scenarios/specimen_setup.hpp"
 
 #include <algorithm>
@@ -88,6 +94,8 @@ struct Model {
     double crack_opening = 0.0;
 };
 
+DashpotScheme dashpot_scheme = DampingParameters{}.scheme; // from the command line
+
 CaseConfig model_config(const Model& m) {
     CaseConfig config;
     config.packing.shape.outline = SpecimenShape::Outline::rectangle;
@@ -103,6 +111,7 @@ CaseConfig model_config(const Model& m) {
     config.fluid.channel.zero_load_aperture = m.zero_load_aperture;
     config.fluid.fluid.viscosity = 1e-4;
     config.fluid.fluid.bulk_modulus = 2e9; // the sides stay drained at 0 Pa (the default)
+    config.damping.scheme = dashpot_scheme;
     return config;
 }
 
@@ -385,6 +394,17 @@ void run_model(const Model& m, std::int64_t steps, int repeats) {
             {"volumes", t.volumes * per_step},     {"apertures", t.apertures * per_step},
             {"solve", t.solve * per_step},         {"forces", t.forces * per_step}};
         std::cout << line.dump() << std::endl;
+        // Time to solution: the coupled rate at the case's own step (docs/performance.md).
+        const double dt = prep.state.time_step;
+        const double steps_per_second = static_cast<double>(steps) / tc;
+        nlohmann::ordered_json solution;
+        solution["benchmark"] = "time-to-solution-" + m.name;
+        solution["threads"] = threads;
+        solution["time_step_s"] = dt;
+        solution["steps_per_simulated_ms"] = 1e-3 / dt;
+        solution["coupled_steps_per_s"] = steps_per_second;
+        solution["minutes_per_100ms_of_injection"] = 0.1 / dt / steps_per_second / 60.0;
+        std::cout << solution.dump() << std::endl;
     }
 }
 
@@ -397,6 +417,7 @@ int main(int argc, char** argv) {
     const Model b{"B", 1.0e-3, 84e9, 0.7, 21e6, 249e6, 5.775e-7, 80e-6};
     const Model a{"A", 2.5e-3, 66e9, 0.55, 15.8e6, 157.5e6, 7.028e-7, 150e-6};
     const std::string models = argc > 3 ? argv[3] : "BA";
+    dashpot_scheme = bench::dashpot_scheme_argument(argc > 4 ? argv[4] : nullptr);
     for (const char name : models)
         run_model(name == 'A' ? a : b, steps, repeats);
     return 0;

@@ -7,7 +7,7 @@
 // stage of the step (Simulation::step):
 //   {"benchmark": "stage-bonds-B", "particles": N, "threads": T, "steps": S,
 //    "particle_steps_per_s": N S / stage seconds, "fraction_of_step": F}
-// Usage: bench_mechanics [steps] [repeats]
+// Usage: bench_mechanics [steps] [repeats] [dashpot scheme, e.g. semi_implicit]
 #include "io/case_config.hpp"
 #include "model_b_specimen.hpp"
 #include "scenarios/specimen_setup.hpp"
@@ -25,12 +25,15 @@ int main(int argc, char** argv) {
     const std::int64_t steps = argc > 1 ? std::atoll(argv[1]) : 2000;
     const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
 
-    const CaseConfig config = bench::model_b_specimen();
+    CaseConfig config = bench::model_b_specimen();
+    config.damping.scheme = bench::dashpot_scheme_argument(argc > 3 ? argv[3] : nullptr);
+    const char* scheme_name = argc > 3 ? argv[3] : "default";
 
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
         std::vector<double> seconds;
         std::size_t particles = 0;
+        double time_step = 0.0;
         StepStageTimes stages;
         for (int r = 0; r <= repeats; ++r) {
             const bool timed_stages = r == repeats; // the extra run
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
             sim.walls()[WallSide::top].control = WallControl::servo;
             sim.walls()[WallSide::top].target_stress = 5e6;
             particles = sim.particles().size();
+            time_step = sim.time_step();
             sim.run(200); // warm-up: first neighbour build, walls start to load
             sim.time_stages(timed_stages);
             const auto start = std::chrono::steady_clock::now();
@@ -63,6 +67,8 @@ int main(int argc, char** argv) {
         line["particle_steps_per_s"] =
             static_cast<double>(particles) * static_cast<double>(steps) / median;
         line["seconds"] = seconds;
+        line["dashpot_scheme"] = scheme_name;
+        line["time_step_s"] = time_step;
         std::cout << line.dump() << std::endl;
         double total = 0.0;
         for (double t : stages.seconds)

@@ -5,6 +5,10 @@
 // (spec/reference-cases.md).
 #include "io/case_config.hpp"
 
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
 namespace hfdem::bench {
 
 inline CaseConfig model_b_specimen() {
@@ -20,6 +24,18 @@ inline CaseConfig model_b_specimen() {
     config.rock.tensile_strength = 21e6;
     config.rock.shear_strength = 249e6;
     return config;
+}
+
+// The dashpot scheme a benchmark's command line names (the names of [damping] scheme);
+// the default scheme when `name` is null.
+inline DashpotScheme dashpot_scheme_argument(const char* name) {
+    if (name == nullptr)
+        return DampingParameters{}.scheme;
+    for (const auto& [known, scheme] : dashpot_scheme_names)
+        if (std::string_view(known) == name)
+            return scheme;
+    throw std::invalid_argument(std::string("unknown dashpot scheme '") + name +
+                                "': expected semi_implicit, lagged or pairwise_implicit");
 }
 
 } // namespace hfdem::bench

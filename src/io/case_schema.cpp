@@ -669,10 +669,7 @@ CaseSchema make_schema() {
         "source, 0 switches the dashpots off.",
         [](auto& c) -> auto& { return c.damping.beta; }));
     k.push_back(choice<DashpotScheme>(
-        "damping.scheme",
-        {{"semi_implicit", DashpotScheme::semi_implicit},
-         {"lagged", DashpotScheme::lagged},
-         {"pairwise_implicit", DashpotScheme::pairwise_implicit}},
+        "damping.scheme", {dashpot_scheme_names.begin(), dashpot_scheme_names.end()},
         optional_key(),
         "Integration of the dashpots: semi_implicit takes their pull on each spin on "
         "the new spin (the spins no longer limit the step, which grows several "

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <array>
+#include <utility>
+
 namespace hfdem {
 
 // Micro-parameters of the rock (spec Table 1), SI units.
@@ -36,10 +39,17 @@ enum class DashpotScheme {
     pairwise_implicit,
 };
 
+// The names of the schemes in case files ([damping] scheme) and on benchmark command lines.
+inline constexpr std::array<std::pair<const char*, DashpotScheme>, 3> dashpot_scheme_names = {{
+    {"semi_implicit", DashpotScheme::semi_implicit},
+    {"lagged", DashpotScheme::lagged},
+    {"pairwise_implicit", DashpotScheme::pairwise_implicit},
+}};
+
 // Viscous dashpots (E13).
 struct DampingParameters {
     double beta = 1.0; // multiplies 2 sqrt(m_ij k_n)
-    DashpotScheme scheme = DashpotScheme::semi_implicit;
+    DashpotScheme scheme = DashpotScheme::pairwise_implicit;
 };
 
 } // namespace hfdem

@@ -16,6 +16,13 @@
 namespace hfdem {
 
 namespace {
+// Makes room for n entries with a quarter to spare, so that lists that grow slowly (the
+// contacts of a specimen being compressed) do not reallocate at every rebuild.
+template <class T> void reserve_with_headroom(std::vector<T>& list, std::size_t n) {
+    if (list.capacity() < n)
+        list.reserve(n + n / 4);
+}
+
 double wall_sign(WallSide side) {
     return (side == WallSide::left || side == WallSide::bottom) ? 1.0 : -1.0;
 }
@@ -205,7 +212,11 @@ void Simulation::rebuild_neighbours() {
     Contacts& previous = previous_contacts_; // storage reused from rebuild to rebuild
     previous.swap(contacts_);
     contacts_.clear();
-    contacts_.reserve(candidate_pairs_.size());
+    // Every list indexed like the contacts gets room for all candidates at once.
+    reserve_with_headroom(contacts_, candidate_pairs_.size());
+    reserve_with_headroom(contact_forces_, candidate_pairs_.size());
+    reserve_with_headroom(contact_dashpots_, candidate_pairs_.size());
+    reserve_with_headroom(contact_incidence_.entries, 2 * candidate_pairs_.size());
     std::size_t old = 0;
     for (auto [i, j] : candidate_pairs_) {
         const auto row_begin =
@@ -243,6 +254,7 @@ void Simulation::rebuild_neighbours() {
     WallContacts& previous_walls = previous_wall_contacts_;
     previous_walls.swap(wall_contacts_);
     wall_contacts_.clear();
+    reserve_with_headroom(wall_contacts_, previous_walls.size() + 1);
     std::size_t old_wall = 0;
     for (std::size_t p = 0; p < n; ++p) {
         for (WallSide side : all_wall_sides) {
@@ -267,6 +279,8 @@ void Simulation::rebuild_neighbours() {
                 make_wall_contact(static_cast<int>(p), side, particles_.mass[p], parameters_));
         }
     }
+    reserve_with_headroom(wall_contact_forces_, wall_contacts_.size());
+    reserve_with_headroom(wall_dashpots_, wall_contacts_.size());
     wall_contact_forces_.resize(wall_contacts_.size());
     wall_dashpots_.resize(wall_contacts_.size());
 

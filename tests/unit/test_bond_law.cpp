@@ -25,8 +25,9 @@ constexpr double thickness = 1.0;
 
 using hfdem::test::SingleThread;
 
-MechanicsParameters parameters(double beta) {
+MechanicsParameters parameters(double beta, DashpotScheme scheme = DampingParameters{}.scheme) {
     MechanicsParameters p;
+    p.damping.scheme = scheme;
     p.rock.young_modulus = young;
     p.rock.stiffness_ratio = alpha;
     p.rock.density = density;
@@ -43,11 +44,12 @@ double disk_mass(double r) {
 
 // Disk i of radius ri at `origin`, disk j of radius rj touching it along the unit
 // vector n; the pair is bonded.
-Simulation bonded_pair(double ri, double rj, Vec2 n, double beta, Vec2 origin = {0.0, 0.0}) {
+Simulation bonded_pair(double ri, double rj, Vec2 n, double beta, Vec2 origin = {0.0, 0.0},
+                       DashpotScheme scheme = DampingParameters{}.scheme) {
     Particles p;
     p.add(origin, ri, density, thickness);
     p.add(origin + (ri + rj) * n, rj, density, thickness);
-    Simulation sim(std::move(p), Walls{}, parameters(beta));
+    Simulation sim(std::move(p), Walls{}, parameters(beta, scheme));
     sim.bond_touching_pairs(1e-9);
     return sim;
 }
@@ -289,43 +291,54 @@ TEST(BondLaw, DampingRatioFromLogarithmicDecrement) {
     const double zeta = beta * std::sqrt(2.0);
     const double omega = std::sqrt(k / (0.5 * m));
     const double dt = 2.0 * pi / omega / 200.0;
-    Simulation sim = bonded_pair(r, r, {1.0, 0.0}, beta);
-    EXPECT_NEAR(sim.bonds()[0].normal_damping, beta * 2.0 * std::sqrt(m * k), 1e-9);
-    sim.particles().position[1].x += 1e-7;
-    sim.set_time_step(dt);
+    for (DashpotScheme kind : {DashpotScheme::lagged, DashpotScheme::pairwise_implicit}) {
+        const bool lagged = kind == DashpotScheme::lagged;
+        SCOPED_TRACE(lagged ? "lagged" : "pairwise-implicit");
+        Simulation sim = bonded_pair(r, r, {1.0, 0.0}, beta, {0.0, 0.0}, kind);
+        EXPECT_NEAR(sim.bonds()[0].normal_damping, beta * 2.0 * std::sqrt(m * k), 1e-9);
+        sim.particles().position[1].x += 1e-7;
+        sim.set_time_step(dt);
 
-    std::vector<double> gaps;
-    for (int step = 0; step < 1700; ++step) { // 8.5 periods
-        sim.step();
-        gaps.push_back(sim.particles().position[1].x - sim.particles().position[0].x - 2e-3);
-    }
-    // Maxima refined by a parabola through the three samples around each.
-    std::vector<double> peaks;
-    for (std::size_t q = 1; q + 1 < gaps.size(); ++q) {
-        const double a = gaps[q - 1], b = gaps[q], c = gaps[q + 1];
-        if (b > a && b >= c && b > 0.0) {
-            const double p = 0.5 * (a - c) / (a - 2.0 * b + c);
-            peaks.push_back(b - 0.25 * (a - c) * p);
+        std::vector<double> gaps;
+        for (int step = 0; step < 1700; ++step) { // 8.5 periods
+            sim.step();
+            gaps.push_back(sim.particles().position[1].x - sim.particles().position[0].x - 2e-3);
         }
-    }
-    ASSERT_GE(peaks.size(), 7u);
-    const double cycles = static_cast<double>(peaks.size() - 1);
-    const double decrement = std::log(peaks.front() / peaks.back()) / cycles;
-    const double measured = decrement / std::sqrt(4.0 * pi * pi + decrement * decrement);
+        // Maxima refined by a parabola through the three samples around each.
+        std::vector<double> peaks;
+        for (std::size_t q = 1; q + 1 < gaps.size(); ++q) {
+            const double a = gaps[q - 1], b = gaps[q], c = gaps[q + 1];
+            if (b > a && b >= c && b > 0.0) {
+                const double p = 0.5 * (a - c) / (a - 2.0 * b + c);
+                peaks.push_back(b - 0.25 * (a - c) * p);
+            }
+        }
+        ASSERT_GE(peaks.size(), 7u);
+        const double cycles = static_cast<double>(peaks.size() - 1);
+        const double decrement = std::log(peaks.front() / peaks.back()) / cycles;
+        const double measured = decrement / std::sqrt(4.0 * pi * pi + decrement * decrement);
 
-    // What leapfrog with the dashpot on the lagged velocity gives exactly: per step
-    // lambda^2 - (2 - h^2 w^2 - h g) lambda + (1 - h g) = 0, |lambda| = sqrt(1 - h g),
-    // arg lambda = theta; delta = 2 pi (-ln(1 - h g) / 2) / theta.
-    const double h = dt, w2 = k / (0.5 * m), g = sim.bonds()[0].normal_damping / (0.5 * m);
-    const double theta = std::acos((2.0 - h * h * w2 - h * g) / (2.0 * std::sqrt(1.0 - h * g)));
-    const double scheme_decrement = 2.0 * pi * (-0.5 * std::log(1.0 - h * g)) / theta;
-    const double scheme =
-        scheme_decrement / std::sqrt(4.0 * pi * pi + scheme_decrement * scheme_decrement);
-    std::printf("[measured] damping ratio beta = 0.05: zeta = %.6f, analytic beta sqrt 2 = "
-                "%.6f (rel. error %.2e), leapfrog-lagged prediction %.6f (rel. error %.2e)\n",
-                measured, zeta, measured / zeta - 1.0, scheme, measured / scheme - 1.0);
-    EXPECT_NEAR(measured / zeta, 1.0, 1e-2);
-    EXPECT_NEAR(measured / scheme, 1.0, 1e-4);
+        // What each scheme gives exactly, from the eigenvalues lambda of its one-step map
+        // on (xi, xi'): delta = 2 pi (-ln |lambda|) / arg lambda.
+        //   lagged (dashpot on the lagged velocity): lambda^2 - (2 - h^2 w^2 - h g) lambda
+        //     + (1 - h g) = 0, |lambda|^2 = 1 - h g;
+        //   pairwise-implicit (kick v* = v - h w^2 xi, v+ = v* / (1 + h g), xi+ = xi + h v+):
+        //     |lambda|^2 = det = 1 / (1 + h g), trace = 1 + (1 - h^2 w^2) / (1 + h g).
+        const double h = dt, w2 = k / (0.5 * m), g = sim.bonds()[0].normal_damping / (0.5 * m);
+        const double det = lagged ? 1.0 - h * g : 1.0 / (1.0 + h * g);
+        const double trace =
+            lagged ? 2.0 - h * h * w2 - h * g : 1.0 + (1.0 - h * h * w2) / (1.0 + h * g);
+        const double theta = std::acos(trace / (2.0 * std::sqrt(det)));
+        const double scheme_decrement = 2.0 * pi * (-0.5 * std::log(det)) / theta;
+        const double scheme =
+            scheme_decrement / std::sqrt(4.0 * pi * pi + scheme_decrement * scheme_decrement);
+        std::printf("[measured] damping ratio beta = 0.05, %s: zeta = %.6f, analytic beta sqrt 2 "
+                    "= %.6f (rel. error %.2e), the scheme's prediction %.6f (rel. error %.2e)\n",
+                    lagged ? "lagged" : "pairwise-implicit", measured, zeta, measured / zeta - 1.0,
+                    scheme, measured / scheme - 1.0);
+        EXPECT_NEAR(measured / zeta, 1.0, 1e-2);
+        EXPECT_NEAR(measured / scheme, 1.0, 1e-4);
+    }
 }
 
 TEST(BondLaw, RigidTranslationCreatesNoForce) {

@@ -141,7 +141,12 @@ TEST(Breakage, DashpotDoesNotCountTowardsFailure) {
     sim.particles().velocity[1] = 1.0 * n30;
     sim.step();
     EXPECT_TRUE(sim.bonds()[0].intact);
-    EXPECT_LT(dot(sim.particles().force[1], n30), -1.01e5); // the dashpot did act
+    // The dashpot did act: on the step's forces in the explicit schemes, in the sweep
+    // after them in the pairwise-implicit one (the default): -C_n v+, where the backward
+    // Euler velocity v+ = (v + spring kick) / (1 + C_n a) is a few per cent below v.
+    const double total = dot(sim.bond_forces()[0].force_on_j, n30);
+    EXPECT_LT(total, -47400.0 - 0.95 * 54162.0);
+    EXPECT_GT(total, -47400.0 - 54162.0);
 }
 
 TEST(Breakage, CompressionNeverBreaks) {

@@ -37,9 +37,10 @@ double disk_mass(double r) {
     return density * pi * r * r * thickness;
 }
 
-MechanicsParameters parameters(double beta) {
+MechanicsParameters parameters(double beta, DashpotScheme scheme = DampingParameters{}.scheme) {
     MechanicsParameters p;
     p.damping.beta = beta;
+    p.damping.scheme = scheme;
     return p;
 }
 
@@ -91,28 +92,34 @@ TEST(ContactLaw, SeparatingOverlappingPairNeverPulls) {
     // (C_n = 54162 N s/m). At first the spring wins (k_n delta = 49500 N > C_n v_n =
     // 21665 N) and the pair is pushed apart; once delta < C_n v_n / k_n (~4.4e-7 m) the
     // dashpot would pull, and the total normal force must be clamped at zero instead.
-    // Once apart there is no force at all.
-    Particles p;
-    p.add({0.0, 0.0}, ri, density, thickness);
-    p.add({ri + rj - 1e-6, 0.0}, rj, density, thickness);
-    p.velocity[0] = {-0.2, 0.0};
-    p.velocity[1] = {0.2, 0.0};
-    Simulation sim(std::move(p), Walls{}, parameters(1.0));
-    sim.set_time_step(2e-9);
-    bool pushed = false, clamped = false;
-    for (int step = 0; step < 2000; ++step) {
-        const double d = sim.particles().position[1].x - sim.particles().position[0].x;
-        sim.step();
-        const Vec2 fj = sim.particles().force[1];
-        ASSERT_GE(fj.x, 0.0) << "step " << step;
-        EXPECT_EQ(sim.particles().force[0].x, -fj.x);
-        pushed |= fj.x > 0.0;
-        clamped |= (fj.x == 0.0 && d < ri + rj);
+    // Once apart there is no force at all. The contact's force (spring and dashpot) is
+    // checked in both the explicit law and the pairwise-implicit sweep, whose dashpot
+    // force stops at minus the spring force.
+    for (DashpotScheme scheme : {DashpotScheme::lagged, DashpotScheme::pairwise_implicit}) {
+        SCOPED_TRACE(scheme == DashpotScheme::lagged ? "lagged" : "pairwise-implicit");
+        Particles p;
+        p.add({0.0, 0.0}, ri, density, thickness);
+        p.add({ri + rj - 1e-6, 0.0}, rj, density, thickness);
+        p.velocity[0] = {-0.2, 0.0};
+        p.velocity[1] = {0.2, 0.0};
+        Simulation sim(std::move(p), Walls{}, parameters(1.0, scheme));
+        sim.set_time_step(2e-9);
+        bool pushed = false, clamped = false;
+        for (int step = 0; step < 2000; ++step) {
+            const double d = sim.particles().position[1].x - sim.particles().position[0].x;
+            sim.step();
+            ASSERT_EQ(sim.contact_forces().size(), 1u);
+            const Vec2 fj = sim.contact_forces()[0].force_on_j;
+            ASSERT_GE(fj.x, 0.0) << "step " << step;
+            pushed |= fj.x > 0.0;
+            clamped |= (fj.x == 0.0 && d < ri + rj);
+        }
+        EXPECT_TRUE(pushed);
+        EXPECT_TRUE(clamped);
+        EXPECT_GT(sim.particles().position[1].x - sim.particles().position[0].x, ri + rj);
+        EXPECT_EQ(sim.contact_forces()[0].force_on_j, (Vec2{0.0, 0.0}));
+        EXPECT_EQ(sim.particles().force[1], (Vec2{0.0, 0.0}));
     }
-    EXPECT_TRUE(pushed);
-    EXPECT_TRUE(clamped);
-    EXPECT_GT(sim.particles().position[1].x - sim.particles().position[0].x, ri + rj);
-    EXPECT_EQ(sim.particles().force[1], (Vec2{0.0, 0.0}));
 }
 
 TEST(ContactLaw, ShearUsesContactPointLevers) {

@@ -19,7 +19,8 @@ constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
 
 // Particles 0..8 row by row from the bottom left, centres 2r apart (touching), the
 // bottom and top walls tangent to the bottom and top rows.
-std::unique_ptr<Simulation> square_cluster() {
+// The dashpot scheme is the default unless a test needs the explicit one.
+std::unique_ptr<Simulation> square_cluster(DashpotScheme scheme = DampingParameters{}.scheme) {
     Particles particles;
     for (int row = 0; row < 3; ++row)
         for (int col = 0; col < 3; ++col)
@@ -31,7 +32,9 @@ std::unique_ptr<Simulation> square_cluster() {
     walls[WallSide::top].position = 5.0 * radius;
     walls[WallSide::left].position = -radius; // inactive: never checked
     walls[WallSide::right].position = 5.0 * radius;
-    auto sim = std::make_unique<Simulation>(std::move(particles), walls, MechanicsParameters{});
+    MechanicsParameters parameters;
+    parameters.damping.scheme = scheme;
+    auto sim = std::make_unique<Simulation>(std::move(particles), walls, parameters);
     sim->bond_touching_pairs(1e-9);
     sim->set_time_step(0.5 * sim->stable_time_step());
     return sim;
@@ -77,7 +80,9 @@ TEST(NumericalGuard, NanVelocityIsNamedWithItsParticle) {
 }
 
 TEST(NumericalGuard, NanSpreadsAndTheCountIsGiven) {
-    auto sim = square_cluster();
+    // The explicit scheme, where a NaN moves one bond per step (the pairwise-implicit
+    // sweep carries it through the whole cluster within the step).
+    auto sim = square_cluster(DashpotScheme::lagged);
     sim->particles().velocity[4].x = not_a_number;
     sim->step(); // 4's bonds give non-finite forces to 1, 3, 5 and 7
     const auto d = check_numerical_health(*sim, platen_health_limits(*sim));

@@ -499,11 +499,12 @@ void expect_fluid_resume_bit_identical(double borehole_diameter, bool saturated,
 } // namespace
 
 TEST(CheckpointResume, FluidRunResumesBitIdentically) {
-    // Left 1 MPa, right drained, no borehole; the platen moves 0.7 % of the height.
+    // Left 1 MPa, right drained, no borehole; the platen moves at 3 m/s for 600 steps.
     expect_fluid_resume_bit_identical(0.0, true, 3.0, 300, 300);
 }
 
 TEST(CheckpointResume, FluidRunWithInjectionResumesBitIdentically) {
-    // The same with a 4 mm borehole and a constant injection into it; 2 % of the height.
-    expect_fluid_resume_bit_identical(4e-3, false, 10.0, 300, 300);
+    // The same with a 4 mm borehole and a constant injection into it, at 2.5 m/s (faster
+    // crushes the hole's cell at the pairwise-implicit step).
+    expect_fluid_resume_bit_identical(4e-3, false, 2.5, 300, 300);
 }

@@ -339,10 +339,10 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
     const std::string from = "max_time_s = 0.02\n";
     text.replace(text.find(from), from.size(),
                  "max_time_s = 0.003\nstop_at_edge = false\nstop_pressure_fraction = 0.01\n");
-    // And a snapshot every 20000 injection steps.
+    // And a snapshot every 2000 injection steps (the injection lasts about 7200).
     const std::string output = "interval_steps = 200\n";
     text.replace(text.find(output), output.size(),
-                 "interval_steps = 200\nsnapshot_interval_steps = 20000\n");
+                 "interval_steps = 200\nsnapshot_interval_steps = 2000\n");
     const Outcome o = run_case(dir, text, "--quiet");
     ASSERT_EQ(o.exit_code, 0) << o.output;
     EXPECT_EQ(o.output.find("[hydrofrac]"), std::string::npos) << "--quiet printed progress";
@@ -353,7 +353,7 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
     ASSERT_TRUE(s["mean_crack_aperture_at_boundary_mm"].is_number());
     const double opening = s["mean_crack_aperture_at_boundary_mm"];
     const double channel = s["mean_crack_channel_aperture_at_boundary_mm"];
-    // Open cracks: tens of micrometres (measured 12.7 um), far below a particle radius;
+    // Open cracks: tens of micrometres (measured 8.6 um), far below a particle radius;
     // the channel aperture adds at most w0 = 0.5775 um (E16) per open crack.
     EXPECT_GT(opening, 1e-3);
     EXPECT_LT(opening, 0.5);
@@ -363,7 +363,7 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
     EXPECT_LT(s["fluid_balance_relative_error"].get<double>(), 1e-9);
     // The drained sides take fluid once it is there.
     EXPECT_GT(s["fluid_outflow_m3"].get<double>(), 0.0);
-    // The scheduled snapshots: at every multiple of 20000 injection steps, listed in time
+    // The scheduled snapshots: at every multiple of 2000 injection steps, listed in time
     // order among the key moments.
     const std::int64_t injection_step = s["injection_start_step"];
     const std::int64_t steps = s["steps"];
@@ -373,11 +373,11 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
         if (label.starts_with("injection_step_")) {
             ++scheduled;
             const std::int64_t step = snap["step"];
-            EXPECT_EQ((step - injection_step) % 20000, 0) << label;
+            EXPECT_EQ((step - injection_step) % 2000, 0) << label;
             EXPECT_EQ(std::stoll(label.substr(15)), step - injection_step) << label;
         }
     }
-    EXPECT_EQ(scheduled, (steps - injection_step) / 20000);
+    EXPECT_EQ(scheduled, (steps - injection_step) / 2000);
     EXPECT_GT(scheduled, 0);
     const auto entries = hfdem::test::read_pvd(dir / "out" / "snapshots.pvd");
     for (std::size_t k = 1; k < entries.size(); ++k)

@@ -47,17 +47,18 @@ using namespace hfdem;
 
 namespace {
 
-// A checkpoint every 1200 steps; the output intervals (200 and 100 steps) divide it, so
-// the periodic checkpoints of an uninterrupted run fall on multiples of 1200.
+// A checkpoint every 1200 steps; the output intervals (100 steps, and the confinement's
+// blocks of 100 and 500) divide it and the confinement ends on a multiple of 100, so the
+// periodic checkpoints of an uninterrupted run fall on multiples of 1200.
 constexpr std::int64_t checkpoint_grid = 1200;
 
-// The tiny hydrofrac case: 24 x 24 mm (255 particles), 10/5 MPa, R = 4e4 MPa/s, 1.5 ms of
+// The tiny hydrofrac case: 24 x 24 mm (255 particles), 10/5 MPa, R = 4e4 MPa/s, 3 ms of
 // injection with the edge criterion off, so that the fracture crosses the specimen and
 // the fluid reaches its sides before the run stops on injection.max_time_s; a scheduled
-// snapshot every 5000 injection steps. About 20200 steps, a second: the confinement ends
-// at step 8000, cracks start near 12960 and the fluid is at the boundary near 16800.
+// snapshot every 5000 injection steps. About 12700 steps, under a second: the confinement
+// ends at step 5500, cracks start near 6960 and the fluid is at the boundary near 8180.
 const std::string hydrofrac_case = test::tiny_hydrofrac_specimen(24.0, 1) + R"([output]
-interval_steps = 200
+interval_steps = 100
 snapshot_interval_steps = 5000
 [fluid]
 zero_load_aperture_m = 5.775e-7
@@ -67,7 +68,7 @@ stress_y_mpa = 5.0
 ramp_steps = 3000
 [injection]
 pressurizing_rate_mpa_s = 40000.0
-max_time_s = 0.0015
+max_time_s = 0.003
 stop_at_edge = false
 stop_pressure_fraction = 0.01
 [checkpoint]
