@@ -3,6 +3,7 @@
 #include "core/vec2.hpp"
 #include "mechanics/pair_force.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -53,19 +54,21 @@ inline PairForce apply_pair_dashpots(const DashpotLink& link, ParticleGains gi, 
     const Vec2 n = link.normal, s = perp(n);
     double fn = 0.0, fs = 0.0;
     if (link.normal_damping > 0.0) {
-        const double un = dot(vj - vi, n);
+        // The response C / (1 + dt C a) first: it does not wait for the velocities, so
+        // its division overlaps their loads (u / (1 + ...) put it on the critical path).
         const double a = gi.translation + gj.translation;
-        fn = -link.normal_damping * un / (1.0 + link.normal_damping * a);
+        const double response = link.normal_damping / (1.0 + link.normal_damping * a);
+        fn = -response * dot(vj - vi, n);
         fn = fn > link.normal_force_floor ? fn : link.normal_force_floor;
         vj += (fn * gj.translation) * n;
         vi -= (fn * gi.translation) * n;
     }
     if (link.shear_damping > 0.0) {
         const double li = link.lever_i, lj = link.lever_j;
-        const double us = dot(vj - vi, s) - (li * wi + lj * wj);
         const double a =
             gi.translation + gj.translation + li * li * gi.rotation + lj * lj * gj.rotation;
-        fs = link.shear_damping * us / (1.0 + link.shear_damping * a);
+        const double response = link.shear_damping / (1.0 + link.shear_damping * a);
+        fs = response * (dot(vj - vi, s) - (li * wi + lj * wj));
         vj -= (fs * gj.translation) * s;
         vi += (fs * gi.translation) * s;
         wi += li * fs * gi.rotation;
@@ -81,16 +84,16 @@ inline PairForce apply_wall_dashpots(const DashpotLink& link, ParticleGains g, V
     const Vec2 n = link.normal, s = perp(n);
     double fn = 0.0, fs = 0.0;
     if (link.normal_damping > 0.0) {
-        const double un = dot(v - wall_velocity, n);
-        fn = -link.normal_damping * un / (1.0 + link.normal_damping * g.translation);
+        fn = -link.normal_damping / (1.0 + link.normal_damping * g.translation) *
+             dot(v - wall_velocity, n);
         fn = fn > link.normal_force_floor ? fn : link.normal_force_floor;
         v += (fn * g.translation) * n;
     }
     if (link.shear_damping > 0.0) {
         const double l = link.lever_j;
-        const double us = dot(v - wall_velocity, s) - l * w;
-        fs = link.shear_damping * us /
-             (1.0 + link.shear_damping * (g.translation + l * l * g.rotation));
+        fs = link.shear_damping /
+             (1.0 + link.shear_damping * (g.translation + l * l * g.rotation)) *
+             (dot(v - wall_velocity, s) - l * w);
         v -= (fs * g.translation) * s;
         w += l * fs * g.rotation;
     }
@@ -98,55 +101,135 @@ inline PairForce apply_wall_dashpots(const DashpotLink& link, ParticleGains g, V
 }
 
 // An order of the pairs (i, j) in which the sweep can run in parallel and still give the
-// same result on any number of threads: greedy edge colouring in pair order, so that no
-// two pairs of one colour share a particle (their updates commute). Pairs that find no
-// colour among the first max_colours go to a last, serial group in pair order.
+// same result on any number of threads. The pair list is cut into blocks of block_size
+// consecutive pairs, each swept in list order by one thread (so the sweep streams the
+// records as the force loop does: a colouring of single pairs scattered each colour over
+// the whole list and made the sweep cost more than the bond loop); the blocks are
+// coloured greedily in list order so that no two blocks of one colour share a particle
+// (their updates commute). Blocks that find no colour among the first max_colours go to
+// a last, serial group in list order. Within a block the pairs are ordered by a greedy
+// edge colouring of the block alone (pairs of one local colour share no particle): in
+// list order each pair would wait for its predecessor's update of their common particle
+// (bonds listed by i share i), a chain of divisions; so ordered, consecutive updates are
+// independent and overlap. Nothing depends on the thread count.
 struct SweepOrder {
     static constexpr std::int32_t max_colours = 64;
-    std::vector<std::int32_t> order;          // pair indices, colour by colour
-    std::vector<std::int32_t> colour_offsets; // colour c is order[offsets[c], offsets[c+1])
-    std::vector<std::int32_t> serial;         // pairs left for the serial group
+    static constexpr std::int32_t default_block_size = 256;
+    std::int32_t block_size = default_block_size;
+    std::int32_t pair_count = 0;
+    // A pair of the sweep with its particles, so that the sweep reads neither the pair
+    // records (a bond's is 96 bytes for the two indices) nor an index table.
+    struct Entry {
+        std::int32_t pair, i, j;
+    };
+    std::vector<Entry> order;                 // the pairs, block by block (see above)
+    std::vector<std::int32_t> blocks;         // block indices, colour by colour
+    std::vector<std::int32_t> colour_offsets; // colour c is blocks[offsets[c], offsets[c+1])
+    std::vector<std::int32_t> serial;         // blocks left for the serial group
     std::vector<std::uint64_t> used;          // scratch: the colours at each particle
+    std::vector<std::uint64_t> used_in_block; // scratch: the same within one block
 
     std::size_t colour_count() const {
         return colour_offsets.empty() ? 0 : colour_offsets.size() - 1;
     }
-    template <class PairRange> void build(std::size_t particle_count, const PairRange& pairs);
+    std::int32_t block_begin(std::int32_t block) const { return block * block_size; }
+    std::int32_t block_end(std::int32_t block) const {
+        return block_size * (block + 1) < pair_count ? block_size * (block + 1) : pair_count;
+    }
+    template <class PairRange>
+    void build(std::size_t particle_count, const PairRange& pairs,
+               std::int32_t pairs_per_block = default_block_size);
+
+  private:
+    template <class PairRange>
+    void order_within_blocks(std::size_t particle_count, const PairRange& pairs);
 };
 
 template <class PairRange>
-void SweepOrder::build(std::size_t particle_count, const PairRange& pairs) {
+void SweepOrder::order_within_blocks(std::size_t particle_count, const PairRange& pairs) {
+    order.resize(static_cast<std::size_t>(pair_count));
+    used_in_block.assign(particle_count, 0);
+    std::vector<std::int32_t> local_colour(static_cast<std::size_t>(block_size));
+    std::vector<std::int32_t> local_counts(max_colours + 2);
+    const std::int32_t block_count = (pair_count + block_size - 1) / block_size;
+    for (std::int32_t b = 0; b < block_count; ++b) {
+        const std::int32_t begin = block_begin(b), end = block_end(b);
+        std::fill(local_counts.begin(), local_counts.end(), 0);
+        for (std::int32_t k = begin; k < end; ++k) {
+            const auto& p = pairs[static_cast<std::size_t>(k)];
+            std::uint64_t& at_i = used_in_block[static_cast<std::size_t>(p.i)];
+            std::uint64_t& at_j = used_in_block[static_cast<std::size_t>(p.j)];
+            const std::uint64_t taken = at_i | at_j;
+            // No free colour: after all the others (any order within a block is valid).
+            const std::int32_t c = taken == ~std::uint64_t{0}
+                                       ? max_colours
+                                       : static_cast<std::int32_t>(__builtin_ctzll(~taken));
+            if (c < max_colours) {
+                at_i |= std::uint64_t{1} << c;
+                at_j |= std::uint64_t{1} << c;
+            }
+            local_colour[static_cast<std::size_t>(k - begin)] = c;
+            ++local_counts[static_cast<std::size_t>(c) + 1];
+        }
+        for (std::size_t c = 1; c < local_counts.size(); ++c)
+            local_counts[c] += local_counts[c - 1]; // now each colour's first slot
+        for (std::int32_t k = begin; k < end; ++k) {
+            const auto& p = pairs[static_cast<std::size_t>(k)];
+            order[static_cast<std::size_t>(
+                begin + local_counts[static_cast<std::size_t>(
+                            local_colour[static_cast<std::size_t>(k - begin)])]++)] = {
+                k, static_cast<std::int32_t>(p.i), static_cast<std::int32_t>(p.j)};
+        }
+        for (std::int32_t k = begin; k < end; ++k) { // clear the block's particles
+            const auto& p = pairs[static_cast<std::size_t>(k)];
+            used_in_block[static_cast<std::size_t>(p.i)] = 0;
+            used_in_block[static_cast<std::size_t>(p.j)] = 0;
+        }
+    }
+}
+
+template <class PairRange>
+void SweepOrder::build(std::size_t particle_count, const PairRange& pairs,
+                       std::int32_t pairs_per_block) {
+    block_size = pairs_per_block;
+    pair_count = static_cast<std::int32_t>(pairs.size());
     used.assign(particle_count, 0);
     serial.clear();
-    std::vector<std::int32_t> colour_of;
-    colour_of.reserve(pairs.size());
-    std::int32_t colours = 0;
+    const std::int32_t block_count = (pair_count + block_size - 1) / block_size;
+    std::vector<std::int32_t> colour_of(static_cast<std::size_t>(block_count), -1);
     std::vector<std::int32_t> counts(max_colours + 1, 0);
-    for (const auto& p : pairs) {
-        const std::uint64_t taken =
-            used[static_cast<std::size_t>(p.i)] | used[static_cast<std::size_t>(p.j)];
+    std::int32_t colours = 0;
+    for (std::int32_t b = 0; b < block_count; ++b) {
+        std::uint64_t taken = 0;
+        for (std::int32_t k = block_begin(b); k < block_end(b); ++k) {
+            const auto& p = pairs[static_cast<std::size_t>(k)];
+            taken |= used[static_cast<std::size_t>(p.i)] | used[static_cast<std::size_t>(p.j)];
+        }
         if (taken == ~std::uint64_t{0}) {
-            colour_of.push_back(-1);
-            serial.push_back(static_cast<std::int32_t>(colour_of.size() - 1));
+            serial.push_back(b);
             continue;
         }
         const auto c = static_cast<std::int32_t>(__builtin_ctzll(~taken));
-        used[static_cast<std::size_t>(p.i)] |= std::uint64_t{1} << c;
-        used[static_cast<std::size_t>(p.j)] |= std::uint64_t{1} << c;
-        colour_of.push_back(c);
+        const std::uint64_t bit = std::uint64_t{1} << c;
+        for (std::int32_t k = block_begin(b); k < block_end(b); ++k) {
+            const auto& p = pairs[static_cast<std::size_t>(k)];
+            used[static_cast<std::size_t>(p.i)] |= bit;
+            used[static_cast<std::size_t>(p.j)] |= bit;
+        }
+        colour_of[static_cast<std::size_t>(b)] = c;
         ++counts[static_cast<std::size_t>(c) + 1];
         colours = c + 1 > colours ? c + 1 : colours;
     }
+    order_within_blocks(particle_count, pairs);
     colour_offsets.assign(static_cast<std::size_t>(colours) + 1, 0);
     for (std::int32_t c = 0; c < colours; ++c)
         colour_offsets[static_cast<std::size_t>(c) + 1] =
             colour_offsets[static_cast<std::size_t>(c)] + counts[static_cast<std::size_t>(c) + 1];
-    order.resize(static_cast<std::size_t>(colour_offsets.back()));
+    blocks.resize(static_cast<std::size_t>(colour_offsets.back()));
     std::vector<std::int32_t> cursor(colour_offsets.begin(), colour_offsets.end());
-    for (std::size_t k = 0; k < colour_of.size(); ++k)
-        if (colour_of[k] >= 0)
-            order[static_cast<std::size_t>(cursor[static_cast<std::size_t>(colour_of[k])]++)] =
-                static_cast<std::int32_t>(k);
+    for (std::int32_t b = 0; b < block_count; ++b)
+        if (const std::int32_t c = colour_of[static_cast<std::size_t>(b)]; c >= 0)
+            blocks[static_cast<std::size_t>(cursor[static_cast<std::size_t>(c)]++)] = b;
 }
 
 } // namespace hfdem

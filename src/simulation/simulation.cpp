@@ -526,10 +526,11 @@ void Simulation::integrate_particles() {
 void Simulation::integrate_with_dashpot_sweep() {
     // Shardlow's splitting (docs/damping-and-time-step.md): the springs' (and the fluid's)
     // forces give v* = v(n-1/2) + dt F / m; each pair's dashpots are then applied by
-    // backward Euler on the pair alone, pair after pair (bonds colour by colour: within a
-    // colour no two share a particle, so the threads never touch the same particle and
-    // the result does not depend on their number; then the touching contacts and the
-    // wall contacts in list order); the positions move with the result, v(n+1/2).
+    // backward Euler on the pair alone, pair after pair (the bonds in blocks of
+    // consecutive bonds, each block in list order, colour by colour: the blocks of one
+    // colour share no particle, so the threads never touch the same particle and the
+    // result does not depend on their number; then the touching contacts and the wall
+    // contacts in list order); the positions move with the result, v(n+1/2).
     const auto n = static_cast<std::int64_t>(particles_.size());
     Vec2* __restrict velocity = particles_.velocity.data();
     double* __restrict spin = particles_.spin.data();
@@ -540,11 +541,12 @@ void Simulation::integrate_with_dashpot_sweep() {
     const double* __restrict gain_t = translation_gain_.data();
     const double* __restrict gain_r = rotation_gain_.data();
     const Vec2* __restrict reference = position_at_rebuild_.data();
-    const Bond* __restrict bonds = bonds_.data();
     const DashpotLink* __restrict bond_links = bond_dashpots_.data();
     PairForce* __restrict bond_forces = bond_forces_.data();
-    const std::int32_t* __restrict order = bond_sweep_order_.order.data();
-    const std::size_t colours = bond_sweep_order_.colour_count();
+    const SweepOrder& sweep = bond_sweep_order_;
+    const std::int32_t* __restrict blocks = sweep.blocks.data();
+    const SweepOrder::Entry* __restrict order = sweep.order.data();
+    const std::size_t colours = sweep.colour_count();
     const double dt = dt_;
     const double limit = 0.25 * parameters_.neighbour_skin * parameters_.neighbour_skin;
     const auto apply_pair = [&](std::int32_t a, std::int32_t b, const DashpotLink& link,
@@ -567,21 +569,23 @@ void Simulation::integrate_with_dashpot_sweep() {
             velocity[q] += gain_t[q] * force[q];
             spin[q] += gain_r[q] * moment[q];
         }
-        for (std::size_t c = 0; c < colours; ++c) {
-            const std::int64_t begin = bond_sweep_order_.colour_offsets[c];
-            const std::int64_t end = bond_sweep_order_.colour_offsets[c + 1];
-#pragma omp for schedule(static)
-            for (std::int64_t q = begin; q < end; ++q) {
-                const auto k = static_cast<std::size_t>(order[q]);
-                apply_pair(bonds[k].i, bonds[k].j, bond_links[k], bond_forces[k]);
+        const auto sweep_block = [&](std::int32_t block) {
+            for (std::int32_t q = sweep.block_begin(block); q < sweep.block_end(block); ++q) {
+                const SweepOrder::Entry e = order[q];
+                apply_pair(e.i, e.j, bond_links[e.pair], bond_forces[e.pair]);
             }
+        };
+        for (std::size_t c = 0; c < colours; ++c) {
+            const std::int64_t begin = sweep.colour_offsets[c];
+            const std::int64_t end = sweep.colour_offsets[c + 1];
+#pragma omp for schedule(static)
+            for (std::int64_t q = begin; q < end; ++q)
+                sweep_block(blocks[q]);
         }
 #pragma omp single
         {
-            for (const std::int32_t k : bond_sweep_order_.serial) {
-                const auto b = static_cast<std::size_t>(k);
-                apply_pair(bonds[b].i, bonds[b].j, bond_links[b], bond_forces[b]);
-            }
+            for (const std::int32_t block : sweep.serial)
+                sweep_block(block);
             for (std::size_t k = 0; k < contacts_.size(); ++k)
                 apply_pair(contacts_[k].i, contacts_[k].j, contact_dashpots_[k],
                            contact_forces_[k]);

@@ -120,11 +120,47 @@ TEST(DashpotSweep, WallDashpotsActOnTheVelocityRelativeToTheWall) {
                 us0 / (1.0 + cs * (dt / m + l * l * dt / j)), 1e-12);
 }
 
-TEST(DashpotSweep, ColoursNeverShareAParticleAndCoverEveryPairOnce) {
-    // A triangular lattice patch (degree 6) plus a hub with 70 spokes, more than the 64
-    // colours: the hub's last pairs go to the serial group.
+namespace {
+
+// Every pair once, in blocks of consecutive pairs; no two blocks of one colour share a
+// particle; the blocks of a colour in list order.
+void expect_valid_sweep(const SweepOrder& order, const std::vector<Pair>& pairs) {
+    std::vector<std::int32_t> all(order.blocks.begin(), order.blocks.end());
+    all.insert(all.end(), order.serial.begin(), order.serial.end());
+    std::set<std::int32_t> seen;
+    for (const std::int32_t b : all)
+        for (std::int32_t q = order.block_begin(b); q < order.block_end(b); ++q) {
+            const SweepOrder::Entry& e = order.order[static_cast<std::size_t>(q)];
+            const std::int32_t k = e.pair;
+            EXPECT_EQ(e.i, pairs[static_cast<std::size_t>(k)].i);
+            EXPECT_EQ(e.j, pairs[static_cast<std::size_t>(k)].j);
+            EXPECT_TRUE(seen.insert(k).second) << "pair " << k << " twice";
+            EXPECT_GE(k, order.block_begin(b)) << "pair " << k << " outside block " << b;
+            EXPECT_LT(k, order.block_end(b)) << "pair " << k << " outside block " << b;
+        }
+    EXPECT_EQ(seen.size(), pairs.size());
+    for (std::size_t c = 0; c < order.colour_count(); ++c) {
+        std::set<std::int32_t> touched_by_earlier_blocks;
+        for (std::int32_t q = order.colour_offsets[c]; q < order.colour_offsets[c + 1]; ++q) {
+            const std::int32_t b = order.blocks[static_cast<std::size_t>(q)];
+            std::set<std::int32_t> touched;
+            for (std::int32_t k = order.block_begin(b); k < order.block_end(b); ++k) {
+                const Pair& p = pairs[static_cast<std::size_t>(k)];
+                touched.insert(p.i);
+                touched.insert(p.j);
+            }
+            for (const std::int32_t particle : touched)
+                EXPECT_TRUE(touched_by_earlier_blocks.insert(particle).second)
+                    << "colour " << c << ", block " << b << ", particle " << particle;
+            if (q > order.colour_offsets[c]) {
+                EXPECT_LT(order.blocks[static_cast<std::size_t>(q) - 1], b);
+            }
+        }
+    }
+}
+
+std::vector<Pair> lattice_pairs(int nx, int ny) {
     std::vector<Pair> pairs;
-    const int nx = 12, ny = 10;
     const auto id = [&](int x, int y) { return static_cast<std::int32_t>(y * nx + x); };
     for (int y = 0; y < ny; ++y)
         for (int x = 0; x < nx; ++x) {
@@ -135,34 +171,55 @@ TEST(DashpotSweep, ColoursNeverShareAParticleAndCoverEveryPairOnce) {
             if (x + 1 < nx && y + 1 < ny)
                 pairs.push_back({id(x, y), id(x + 1, y + 1)});
         }
+    return pairs;
+}
+
+} // namespace
+
+TEST(DashpotSweep, ColoursNeverShareAParticleAndCoverEveryPairOnce) {
+    // Blocks of one pair (an edge colouring): a triangular lattice patch (degree 6) plus
+    // a hub with 70 spokes, more than the 64 colours: the hub's last pairs go serial.
+    const int nx = 12, ny = 10;
+    std::vector<Pair> pairs = lattice_pairs(nx, ny);
+    const std::size_t lattice_pair_count = pairs.size();
     const std::int32_t hub = nx * ny;
     for (std::int32_t k = 0; k < 70; ++k)
         pairs.push_back({hub, hub + 1 + k});
     const std::size_t particles = static_cast<std::size_t>(hub) + 71;
     SweepOrder order;
-    order.build(particles, pairs);
-    EXPECT_EQ(order.order.size() + order.serial.size(), pairs.size());
+    order.build(particles, pairs, 1);
     EXPECT_EQ(order.serial.size(), 70u - SweepOrder::max_colours);
-    std::set<std::int32_t> seen(order.order.begin(), order.order.end());
-    seen.insert(order.serial.begin(), order.serial.end());
-    EXPECT_EQ(seen.size(), pairs.size());
-    for (std::size_t c = 0; c < order.colour_count(); ++c) {
-        std::set<std::int32_t> touched;
-        for (std::int32_t q = order.colour_offsets[c]; q < order.colour_offsets[c + 1]; ++q) {
-            const Pair& p =
-                pairs[static_cast<std::size_t>(order.order[static_cast<std::size_t>(q)])];
-            EXPECT_TRUE(touched.insert(p.i).second) << "colour " << c;
-            EXPECT_TRUE(touched.insert(p.j).second) << "colour " << c;
-        }
-        // Within a colour the pairs keep their list order (a fixed, thread-free order).
-        for (std::int32_t q = order.colour_offsets[c] + 1; q < order.colour_offsets[c + 1]; ++q)
-            EXPECT_LT(order.order[static_cast<std::size_t>(q) - 1],
-                      order.order[static_cast<std::size_t>(q)]);
-    }
+    expect_valid_sweep(order, pairs);
     // Greedy colouring needs at most 2 x degree - 1 colours for the lattice part.
     SweepOrder lattice;
     lattice.build(static_cast<std::size_t>(hub),
-                  std::vector<Pair>(pairs.begin(), pairs.end() - 70));
+                  std::vector<Pair>(pairs.begin(), pairs.begin() + lattice_pair_count), 1);
     EXPECT_LE(lattice.colour_count(), 11u);
     EXPECT_TRUE(lattice.serial.empty());
+}
+
+TEST(DashpotSweep, BlocksOfConsecutivePairsColourALargeLatticeWithFewColours) {
+    // 100 x 60 particles, 17,641 pairs listed by i: a block of 256 pairs spans about a
+    // row and a half and meets the blocks a row before and after it, so a handful of
+    // colours, each with enough blocks for the threads; a last, partial block.
+    const int nx = 100, ny = 60;
+    const std::vector<Pair> pairs = lattice_pairs(nx, ny);
+    SweepOrder order;
+    order.build(static_cast<std::size_t>(nx * ny), pairs);
+    expect_valid_sweep(order, pairs);
+    EXPECT_TRUE(order.serial.empty());
+    EXPECT_LE(order.colour_count(), 6u);
+    const std::size_t blocks = (pairs.size() + 255) / 256;
+    EXPECT_EQ(order.blocks.size(), blocks);
+    for (std::size_t c = 0; c < order.colour_count(); ++c)
+        EXPECT_GE(order.colour_offsets[c + 1] - order.colour_offsets[c], 8) << "colour " << c;
+    // Within a block, consecutive pairs share a particle only where one local colour ends
+    // and the next begins: at most a dozen times per block (in list order, 2 of 3 do).
+    std::size_t sharing = 0;
+    for (std::size_t q = 1; q < order.order.size(); ++q) {
+        const Pair& a = pairs[static_cast<std::size_t>(order.order[q - 1].pair)];
+        const Pair& b = pairs[static_cast<std::size_t>(order.order[q].pair)];
+        sharing += (a.i == b.i || a.i == b.j || a.j == b.i || a.j == b.j) ? 1 : 0;
+    }
+    EXPECT_LE(sharing, 12 * blocks);
 }
