@@ -37,6 +37,19 @@ if(HFDEM_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT HFDEM_SANITIZE)
     message(STATUS "hfdem: no link-time optimisation: ${hfdem_ipo_output}")
   endif()
 endif()
+# The instruction set (docs/performance.md, "Instruction set"). Empty, the default: the
+# compiler's portable x86-64 baseline, no fused multiply-add; results are the same bits on
+# every x86-64 machine and the regression tier's references are this build's. A value,
+# e.g. x86-64-v3 or native, builds for that processor and lets the compiler fuse a * b + c
+# (-ffp-contract=fast; ISO C++ mode turns it off otherwise): faster, the last bits of the
+# results differ (still the same on any number of threads), the binary needs that
+# processor, and the regression tier skips its exact comparisons.
+set(HFDEM_ARCH "" CACHE STRING "Target processor for -march (empty: portable baseline)")
+if(HFDEM_ARCH)
+  add_compile_options(-march=${HFDEM_ARCH} -ffp-contract=fast)
+  add_compile_definitions(HFDEM_ARCH="${HFDEM_ARCH}")
+  message(STATUS "hfdem: built for -march=${HFDEM_ARCH} with fused multiply-add")
+endif()
 if(HFDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

@@ -4,6 +4,7 @@
 #include "fluid/domain_inventory.hpp"
 #include "fluid/fluid_graph.hpp"
 #include "fluid/pressure_solver.hpp"
+#include "mechanics/stable_time_step.hpp"
 #include "model/material.hpp"
 #include "packing/packing.hpp"
 
@@ -36,6 +37,7 @@ struct TimeConfig {
     double safety_factor = 0.8;      // applied to the automatic stable step
     std::optional<double> time_step; // s; user override, must be <= the stable step
     double density_scaling = 1.0;    // mass scaling factor (quasi-static tests only)
+    TimeStepEstimate step_estimate = TimeStepEstimate::row_sum; // how the stable step is found
 };
 
 struct OutputConfig {

@@ -382,6 +382,19 @@ std::vector<ConsistencyRule> make_rules() {
                                       scenario_name(in.config.scenario) + "\" needs a " +
                                       outline_name(needed) + " specimen"}};
                      }});
+    rules.push_back({{"time.step_estimate", "damping.scheme"},
+                     "`time.step_estimate = \"spectral\"` needs `damping.scheme = "
+                     "\"pairwise_implicit\"` (the other schemes' limits involve the dashpots).",
+                     [](const RuleInput& in) -> std::vector<RuleViolation> {
+                         if (in.config.time.step_estimate != TimeStepEstimate::spectral ||
+                             in.config.damping.scheme == DashpotScheme::pairwise_implicit)
+                             return {};
+                         return {{"time.step_estimate",
+                                  "got \"spectral\" with another damping.scheme, expected "
+                                  "\"row_sum\" or damping.scheme = \"pairwise_implicit\": "
+                                  "the spectral estimate is the springs' undamped limit, which "
+                                  "only the pairwise-implicit dashpots keep"}};
+                     }});
     rules.push_back({{"specimen.radius_min_mm", "specimen.radius_max_mm"},
                      "`specimen.radius_min_mm < specimen.radius_max_mm`.",
                      [](const RuleInput& in) -> std::vector<RuleViolation> {
@@ -717,6 +730,14 @@ CaseSchema make_schema() {
         optional_key("automatic (the stable step x safety_factor)"),
         "User override of the time step; must not exceed the stable step.",
         [](auto& c) -> auto& { return c.time.time_step; }));
+    k.push_back(choice<TimeStepEstimate>(
+        "time.step_estimate", {time_step_estimate_names.begin(), time_step_estimate_names.end()},
+        optional_key(),
+        "How the automatic stable step is found: row_sum bounds the springs' and dashpots' "
+        "eigenvalues by Gershgorin row sums (always safe, 2-3 times below the true limit); "
+        "spectral finds the springs' largest eigenvalue by Lanczos iteration (the "
+        "pairwise_implicit dashpot scheme only).",
+        [](auto& c) -> auto& { return c.time.step_estimate; }));
     k.push_back(real(
         "time.density_scaling", none, {ge(1.0), {}}, optional_key(),
         "Mass scaling factor, for quasi-static calibration tests only; reported "

@@ -1,10 +1,13 @@
 #pragma once
 
+#include "core/vec2.hpp"
 #include "model/material.hpp"
 #include "model/particles.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace hfdem {
@@ -21,7 +24,21 @@ struct CouplingStiffness {
     double shear_damping = 0.0;
     double lever_i = 0.0; // arm of the shear force about i's centre (d/2, or the contact lever)
     double lever_j = 0.0;
+    // From i to j (from the wall into the particle); only the spectral estimate uses it.
+    Vec2 normal{1.0, 0.0};
 };
+
+// How the automatic step is estimated ([time] step_estimate,
+// docs/damping-and-time-step.md): row sums (Gershgorin, below: a bound that always
+// holds, 2-3 times below the true limit on packed clusters) or the spectral bound of the
+// springs (spectral_time_step.hpp; the pairwise-implicit scheme only, whose limit is the
+// springs' alone).
+enum class TimeStepEstimate {
+    row_sum,
+    spectral,
+};
+inline constexpr std::array<std::pair<const char*, TimeStepEstimate>, 2> time_step_estimate_names =
+    {{{"row_sum", TimeStepEstimate::row_sum}, {"spectral", TimeStepEstimate::spectral}}};
 
 // The semi-implicit scheme's split of one shear dashpot between the translations and
 // the spins (Cauchy-Schwarz, (a + b)^2 <= f_t a^2 + f_r b^2 for 1/f_t + 1/f_r = 1):

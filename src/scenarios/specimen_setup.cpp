@@ -16,6 +16,7 @@ MechanicsParameters mechanics_parameters(const CaseConfig& config) {
     mechanics.servo.gain_fraction = config.numerics.servo_gain_fraction;
     mechanics.servo.max_step = config.numerics.servo_max_step_fraction * config.packing.radius_min;
     mechanics.parallel_min_items = config.numerics.parallel_min_items;
+    mechanics.step_estimate = config.time.step_estimate;
     return mechanics;
 }
 

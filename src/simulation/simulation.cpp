@@ -3,6 +3,7 @@
 #include "core/constants.hpp"
 #include "mechanics/bond_law.hpp"
 #include "mechanics/contact_law.hpp"
+#include "mechanics/spectral_time_step.hpp"
 #include "mechanics/stable_time_step.hpp"
 
 #include <algorithm>
@@ -99,23 +100,34 @@ double Simulation::stable_time_step() {
         rebuild_neighbours();
     std::vector<CouplingStiffness> couplings;
     couplings.reserve(bonds_.size() + contacts_.size() + wall_contacts_.size());
+    const auto normal_between = [&](std::int32_t i, std::int32_t j) {
+        const Vec2 delta = particles_.position[static_cast<std::size_t>(j)] -
+                           particles_.position[static_cast<std::size_t>(i)];
+        const double length = norm(delta);
+        return length > 0.0 ? (1.0 / length) * delta : Vec2{1.0, 0.0};
+    };
     for (const auto& b : bonds_) {
         const double half = 0.5 * b.rest_distance;
         couplings.push_back({b.i, b.j, b.normal_stiffness, b.shear_stiffness,
                              b.intact ? b.rotational_stiffness : 0.0, b.normal_damping,
-                             b.shear_damping, half, half});
+                             b.shear_damping, half, half, normal_between(b.i, b.j)});
     }
     // Candidate contacts are counted as if touching: the step must hold when they close.
     for (const auto& c : contacts_)
         couplings.push_back({c.i, c.j, c.normal_stiffness, c.shear_stiffness, 0.0, c.normal_damping,
                              c.shear_damping, particles_.radius[static_cast<std::size_t>(c.i)],
-                             particles_.radius[static_cast<std::size_t>(c.j)]});
+                             particles_.radius[static_cast<std::size_t>(c.j)],
+                             normal_between(c.i, c.j)});
     for (const auto& w : wall_contacts_)
         couplings.push_back({w.particle, -1, w.normal_stiffness, w.shear_stiffness, 0.0,
                              w.normal_damping, w.shear_damping,
-                             particles_.radius[static_cast<std::size_t>(w.particle)], 0.0});
+                             particles_.radius[static_cast<std::size_t>(w.particle)], 0.0,
+                             inward_normal(w.side)});
     stable_time_step_estimate_ =
         hfdem::stable_time_step(particles_, couplings, parameters_.damping.scheme);
+    if (parameters_.step_estimate == TimeStepEstimate::spectral)
+        stable_time_step_estimate_ =
+            spectral_time_step(particles_, couplings, stable_time_step_estimate_);
     return stable_time_step_estimate_;
 }
 

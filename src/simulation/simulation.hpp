@@ -7,6 +7,7 @@
 #include "mechanics/neighbour_grid.hpp"
 #include "mechanics/pair_force.hpp"
 #include "mechanics/servo.hpp"
+#include "mechanics/stable_time_step.hpp"
 #include "model/bonds.hpp"
 #include "model/contacts.hpp"
 #include "model/material.hpp"
@@ -30,6 +31,7 @@ struct MechanicsParameters {
     // Loops over fewer items than this run on one thread: below it a parallel region
     // costs more than it saves (and oversubscribed runs spin). Results never depend on it.
     std::int64_t parallel_min_items = 1024;
+    TimeStepEstimate step_estimate = TimeStepEstimate::row_sum; // [time] step_estimate
 };
 
 // The stages of one step, in their order (Simulation::step), for the optional timers.

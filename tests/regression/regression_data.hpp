@@ -85,15 +85,22 @@ namespace detail {
 inline std::string one_line(const Json& j) {
     if (j.is_array()) {
         std::string out = "[";
-        for (std::size_t k = 0; k < j.size(); ++k)
-            out += (k ? ", " : "") + one_line(j[k]);
+        for (std::size_t k = 0; k < j.size(); ++k) {
+            out += k ? ", " : "";
+            out += one_line(j[k]);
+        }
         return out + "]";
     }
     if (j.is_object()) {
         std::string out = "{";
         bool first = true;
         for (const auto& [key, value] : j.items()) {
-            out += (first ? "" : ", ") + Json(key).dump() + ": " + one_line(value);
+            // Appended piece by piece: `"" + string` chains draw a false
+            // -Wstringop-overflow from GCC 12 under link-time optimisation.
+            out += first ? "" : ", ";
+            out += Json(key).dump();
+            out += ": ";
+            out += one_line(value);
             first = false;
         }
         return out + "}";
@@ -267,6 +274,18 @@ inline std::string missing_file_message(const fs::path& path) {
 // unreadable file is a failure.
 inline void check_against_reference(const std::string& name, const Json& produced) {
     const fs::path path = data_file(name);
+#ifdef HFDEM_ARCH
+    // The references are the portable build's bits (CMakeLists.txt, HFDEM_ARCH): a build
+    // for one processor fuses multiply-adds and differs in the last bits.
+    if (regenerating()) {
+        ADD_FAILURE() << "not regenerating " << path.string()
+                      << " from a build for -march=" << HFDEM_ARCH
+                      << ": the references are the portable build's";
+        return;
+    }
+    GTEST_SKIP() << "built for -march=" << HFDEM_ARCH
+                 << ": the references hold for the portable build only";
+#endif
     if (regenerating()) {
         rewrite_data_file(path, format_document(produced));
         return;

@@ -90,9 +90,11 @@ struct Cluster {
 };
 
 Cluster make_cluster(const std::vector<Disk>& disks, double beta, double skin = 0.25e-3,
-                     DashpotScheme scheme = DashpotScheme::lagged) {
+                     DashpotScheme scheme = DashpotScheme::lagged,
+                     TimeStepEstimate step_estimate = TimeStepEstimate::row_sum) {
     MechanicsParameters params = parameters(beta, scheme);
     params.neighbour_skin = skin;
+    params.step_estimate = step_estimate;
     Simulation sim(make_particles(disks, density, thickness), Walls{}, params);
     sim.bond_touching_pairs(1e-9);
     sim.stable_time_step(); // builds the neighbour and contact lists once
@@ -637,4 +639,65 @@ TEST(TimeStepPairwiseImplicit, PairFollowsTheExactDampedModesToFirstOrder) {
     EXPECT_LT(half.shear / quarter.shear, 2.6);
     EXPECT_LT(small.normal, 1.5 * lagged.normal);
     EXPECT_LT(small.shear, 2.5 * lagged.shear);
+}
+
+// The spectral estimate ([time] step_estimate = "spectral"): the springs' largest
+// eigenvalue by Lanczos iteration, 2 / sqrt(lambda). On the equal pair (nothing but the
+// bond) it is the true critical step of the pairwise-implicit scheme, whatever beta.
+TEST(TimeStepSpectral, EqualPairEstimateIsTheModalCriticalStep) {
+    const SingleThread serial;
+    const double r = 1e-3;
+    const double m = density * pi * r * r * thickness, kn = 66e9;
+    const std::vector<Disk> pair{{{0.0, 0.0}, r}, {{2.0 * r, 0.0}, r}};
+    for (double beta : {0.0, 1.0}) {
+        const Cluster c = make_cluster(pair, beta, 0.25e-3, DashpotScheme::pairwise_implicit,
+                                       TimeStepEstimate::spectral);
+        Simulation copy = c.rest;
+        const double estimate = copy.stable_time_step();
+        const double critical = critical_step(c, 0.9 * estimate);
+        std::printf("[measured] equal pair, spectral estimate, beta = %.0f: %.6f sqrt(m/k_n), "
+                    "true critical %.6f sqrt(m/k_n)\n",
+                    beta, estimate / std::sqrt(m / kn), critical / std::sqrt(m / kn));
+        // The shear mode's 1.10096 sqrt(m/k_n) (TimeStep.EqualPairCriticalStepMatches...).
+        EXPECT_NEAR(estimate / std::sqrt(m / kn), 1.10096, 2e-4);
+        EXPECT_LE(estimate, critical * (1.0 + 1e-4));
+        EXPECT_LE(spectrum(c, 0.999 * estimate).radius, 1.0 + stability_tolerance);
+    }
+}
+
+namespace {
+
+// A packed cluster: the spectral estimate is at least the row-sum one and at most the
+// true critical step (candidate contacts count as touching, as in the row sums: the
+// step must hold when they close, so it stays below the map of the touching ones).
+void check_spectral_cluster(const char* name, const std::vector<Disk>& disks) {
+    const Cluster row_sum = make_cluster(disks, 1.0, 0.25e-3, DashpotScheme::pairwise_implicit);
+    const Cluster spectral = make_cluster(disks, 1.0, 0.25e-3, DashpotScheme::pairwise_implicit,
+                                          TimeStepEstimate::spectral);
+    Simulation a = row_sum.rest, b = spectral.rest;
+    const double row_sum_estimate = a.stable_time_step();
+    const double estimate = b.stable_time_step();
+    const double critical = critical_step(spectral, estimate);
+    const Spectrum at_estimate = spectrum(spectral, estimate);
+    std::printf("[measured] %s: spectral estimate %.4e s = %.3f x the row-sum one; true "
+                "critical / spectral estimate %.3f; spectral radius there %.15f\n",
+                name, estimate, estimate / row_sum_estimate, critical / estimate,
+                at_estimate.radius);
+    EXPECT_GE(estimate, row_sum_estimate);
+    EXPECT_LE(at_estimate.radius, 1.0 + stability_tolerance);
+    EXPECT_LE(estimate, critical);
+}
+
+} // namespace
+
+TEST(TimeStepSpectral, ClustersAreStableAtTheEstimate) {
+    const SingleThread serial;
+    std::vector<double> radii = uniform_radii(15, 1.5e-3, 2.5e-3, 51);
+    for (std::size_t k = 2; k < radii.size(); k += 3)
+        radii[k] = 0.5e-3;
+    check_spectral_cluster("model A, small among large", tangent_cluster(radii, 0.05e-3));
+    check_spectral_cluster("model A, uniform 0.5-2.5 mm",
+                           tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3));
+    check_spectral_cluster("model B, uniform 0.5-1.0 mm",
+                           tangent_cluster(uniform_radii(15, 0.5e-3, 1.0e-3, 53), 0.05e-3));
 }
