@@ -83,6 +83,22 @@ void set_state(Simulation& sim, const std::vector<double>& z) {
         sim.bonds()[k].moment = z[q++];
 }
 
+// The three test clusters (15 disks, bonded where they touch, 0.05 mm apart at least):
+// "a 0.5 mm disk among 2.5 mm ones" (every third disk 0.5 mm, the others 1.5-2.5 mm),
+// model A's uniform 0.5-2.5 mm and model B's uniform 0.5-1.0 mm.
+std::vector<Disk> model_a_small_among_large() {
+    std::vector<double> radii = uniform_radii(15, 1.5e-3, 2.5e-3, 51);
+    for (std::size_t k = 2; k < radii.size(); k += 3)
+        radii[k] = 0.5e-3;
+    return tangent_cluster(radii, 0.05e-3);
+}
+std::vector<Disk> model_a_uniform() {
+    return tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3);
+}
+std::vector<Disk> model_b_uniform() {
+    return tangent_cluster(uniform_radii(15, 0.5e-3, 1.0e-3, 53), 0.05e-3);
+}
+
 // A bonded cluster at rest, contact lists built.
 struct Cluster {
     Simulation rest;
@@ -319,26 +335,20 @@ void check_cluster(const char* name, const std::vector<Disk>& disks, double spec
 
 TEST(TimeStep, AutomaticStepIsStableForModelACluster) {
     const SingleThread serial;
-    // "A 0.5 mm disk among 2.5 mm ones": every third disk 0.5 mm, the others 1.5-2.5 mm.
-    std::vector<double> radii = uniform_radii(15, 1.5e-3, 2.5e-3, 51);
-    for (std::size_t k = 2; k < radii.size(); k += 3)
-        radii[k] = 0.5e-3;
-    check_cluster("model A, small among large", tangent_cluster(radii, 0.05e-3), 0.024);
-    check_cluster("model A, uniform 0.5-2.5 mm",
-                  tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3), 0.024);
+    check_cluster("model A, small among large", model_a_small_among_large(), 0.024);
+    check_cluster("model A, uniform 0.5-2.5 mm", model_a_uniform(), 0.024);
 }
 
 TEST(TimeStep, AutomaticStepIsStableForModelBCluster) {
     const SingleThread serial;
-    check_cluster("model B, uniform 0.5-1.0 mm",
-                  tangent_cluster(uniform_radii(15, 0.5e-3, 1.0e-3, 53), 0.05e-3), 0.05);
+    check_cluster("model B, uniform 0.5-1.0 mm", model_b_uniform(), 0.05);
 }
 
 TEST(TimeStep, RunsAgreeWithTheEigenAnalysis) {
     const SingleThread serial;
     // The real run: random velocities at dt_auto decay (beta = 1); at 1.05 times the
     // critical step of the eigen-analysis they grow without bound.
-    const auto disks = tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3);
+    const auto disks = model_a_uniform();
     const Cluster c = make_cluster(disks, 1.0);
     Simulation probe = c.rest;
     const double estimate = probe.stable_time_step();
@@ -422,18 +432,13 @@ void check_semi_implicit_cluster(const char* name, const std::vector<Disk>& disk
 
 TEST(TimeStepSemiImplicit, AutomaticStepIsStableForModelAClusters) {
     const SingleThread serial;
-    std::vector<double> radii = uniform_radii(15, 1.5e-3, 2.5e-3, 51);
-    for (std::size_t k = 2; k < radii.size(); k += 3)
-        radii[k] = 0.5e-3;
-    check_semi_implicit_cluster("model A, small among large", tangent_cluster(radii, 0.05e-3));
-    check_semi_implicit_cluster("model A, uniform 0.5-2.5 mm",
-                                tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3));
+    check_semi_implicit_cluster("model A, small among large", model_a_small_among_large());
+    check_semi_implicit_cluster("model A, uniform 0.5-2.5 mm", model_a_uniform());
 }
 
 TEST(TimeStepSemiImplicit, AutomaticStepIsStableForModelBCluster) {
     const SingleThread serial;
-    check_semi_implicit_cluster("model B, uniform 0.5-1.0 mm",
-                                tangent_cluster(uniform_radii(15, 0.5e-3, 1.0e-3, 53), 0.05e-3));
+    check_semi_implicit_cluster("model B, uniform 0.5-1.0 mm", model_b_uniform());
 }
 
 namespace {
@@ -595,18 +600,13 @@ void check_pairwise_cluster(const char* name, const std::vector<Disk>& disks, do
 // the true critical step is a further 2.1-3.0 times the estimate.
 TEST(TimeStepPairwiseImplicit, AutomaticStepIsStableForModelAClusters) {
     const SingleThread serial;
-    std::vector<double> radii = uniform_radii(15, 1.5e-3, 2.5e-3, 51);
-    for (std::size_t k = 2; k < radii.size(); k += 3)
-        radii[k] = 0.5e-3;
-    check_pairwise_cluster("model A, small among large", tangent_cluster(radii, 0.05e-3), 1.9);
-    check_pairwise_cluster("model A, uniform 0.5-2.5 mm",
-                           tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3), 2.8);
+    check_pairwise_cluster("model A, small among large", model_a_small_among_large(), 1.9);
+    check_pairwise_cluster("model A, uniform 0.5-2.5 mm", model_a_uniform(), 2.8);
 }
 
 TEST(TimeStepPairwiseImplicit, AutomaticStepIsStableForModelBCluster) {
     const SingleThread serial;
-    check_pairwise_cluster("model B, uniform 0.5-1.0 mm",
-                           tangent_cluster(uniform_radii(15, 0.5e-3, 1.0e-3, 53), 0.05e-3), 3.5);
+    check_pairwise_cluster("model B, uniform 0.5-1.0 mm", model_b_uniform(), 3.5);
 }
 
 TEST(TimeStepPairwiseImplicit, PairFollowsTheExactDampedModesToFirstOrder) {
@@ -692,12 +692,7 @@ void check_spectral_cluster(const char* name, const std::vector<Disk>& disks) {
 
 TEST(TimeStepSpectral, ClustersAreStableAtTheEstimate) {
     const SingleThread serial;
-    std::vector<double> radii = uniform_radii(15, 1.5e-3, 2.5e-3, 51);
-    for (std::size_t k = 2; k < radii.size(); k += 3)
-        radii[k] = 0.5e-3;
-    check_spectral_cluster("model A, small among large", tangent_cluster(radii, 0.05e-3));
-    check_spectral_cluster("model A, uniform 0.5-2.5 mm",
-                           tangent_cluster(uniform_radii(15, 0.5e-3, 2.5e-3, 52), 0.05e-3));
-    check_spectral_cluster("model B, uniform 0.5-1.0 mm",
-                           tangent_cluster(uniform_radii(15, 0.5e-3, 1.0e-3, 53), 0.05e-3));
+    check_spectral_cluster("model A, small among large", model_a_small_among_large());
+    check_spectral_cluster("model A, uniform 0.5-2.5 mm", model_a_uniform());
+    check_spectral_cluster("model B, uniform 0.5-1.0 mm", model_b_uniform());
 }
