@@ -308,6 +308,7 @@ struct TimedRun {
     FluidStageTimes times; // of these steps
     std::int64_t rebuilds = 0;
     std::int64_t cg_iterations = 0;
+    ApparentVolumeStatistics volumes; // of these steps
 };
 
 TimedRun time_steps(Simulation& sim, std::int64_t steps) {
@@ -315,6 +316,7 @@ TimedRun time_steps(Simulation& sim, std::int64_t steps) {
     TimedRun run;
     const std::int64_t rebuilds = sim.neighbour_rebuilds();
     const FluidStageTimes before = sim.fluid().statistics().times;
+    const ApparentVolumeStatistics volumes_before = sim.fluid().statistics().volumes;
     const auto start = Clock::now();
     for (std::int64_t k = 0; k < steps; ++k) {
         sim.step();
@@ -323,6 +325,10 @@ TimedRun time_steps(Simulation& sim, std::int64_t steps) {
     run.seconds = seconds_since(start);
     run.rebuilds = sim.neighbour_rebuilds() - rebuilds;
     const FluidStageTimes& after = sim.fluid().statistics().times;
+    const ApparentVolumeStatistics& volumes = sim.fluid().statistics().volumes;
+    run.volumes = {volumes.full_passes - volumes_before.full_passes,
+                   volumes.domain_updates - volumes_before.domain_updates,
+                   volumes.bound_misses - volumes_before.bound_misses};
     run.times = {after.adjacency - before.adjacency, after.topology - before.topology,
                  after.volumes - before.volumes,     after.apertures - before.apertures,
                  after.solve - before.solve,         after.forces - before.forces};
@@ -389,6 +395,12 @@ void run_model(const Model& m, std::int64_t steps, int repeats) {
         const FluidStageTimes& t = wet_run.times;
         const double per_step = 1e3 / static_cast<double>(steps);
         line["fluid_stage_ms_per_step_timed"] = t.total() * per_step;
+        // The apparent volumes (docs/fluid-coupling.md): domains updated per step, and how
+        // many of the steps updated every domain.
+        line["volume_domain_updates_per_step"] =
+            static_cast<double>(wet_run.volumes.domain_updates) / static_cast<double>(steps);
+        line["volume_full_passes"] = wet_run.volumes.full_passes;
+        line["volume_bound_misses"] = wet_run.volumes.bound_misses;
         line["parts_ms_per_step"] = {
             {"adjacency", t.adjacency * per_step}, {"topology", t.topology * per_step},
             {"volumes", t.volumes * per_step},     {"apertures", t.apertures * per_step},

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -36,12 +37,27 @@ class IndexSet {
             word = 0;
         count_ = 0;
     }
+    // Every index of [0, size) a member (size as given to resize()).
+    void insert_all(std::size_t size) {
+        for (std::uint64_t& word : words_)
+            word = ~std::uint64_t{0};
+        if (size % 64 != 0 && !words_.empty())
+            words_.back() = (std::uint64_t{1} << (size % 64)) - 1;
+        count_ = size;
+    }
     // Calls f(k) for every member k, in increasing order.
-    template <class F> void for_each(F&& f) const {
-        for (std::size_t w = 0; w < words_.size(); ++w) {
+    template <class F> void for_each(F&& f) const { for_each_between(0, words_.size() * 64, f); }
+    // The same for the members in [begin, end), begin a multiple of 64 (so that threads
+    // can share the set out in blocks of whole words).
+    template <class F> void for_each_between(std::size_t begin, std::size_t end, F&& f) const {
+        const std::size_t last = std::min(words_.size(), (end + 63) / 64);
+        for (std::size_t w = begin / 64; w < last; ++w) {
             std::uint64_t word = words_[w];
             while (word != 0) {
-                f(w * 64 + static_cast<std::size_t>(std::countr_zero(word)));
+                const std::size_t k = w * 64 + static_cast<std::size_t>(std::countr_zero(word));
+                if (k >= end)
+                    return;
+                f(k);
                 word &= word - 1;
             }
         }

@@ -11,11 +11,10 @@ namespace hfdem {
 
 namespace {
 
-// The update runs in fixed blocks of domains: each block sums its counters in domain
-// order and the blocks are added in order, so the counters are the same on any number
-// of threads. Below min_parallel_domains it runs on one thread (a parallel region
-// costs more than the work).
-constexpr std::size_t update_block_domains = 2048;
+// The update runs in blocks of inventory_update_block domains. Below
+// min_parallel_domains it runs on one thread (a parallel region costs more than the
+// work).
+constexpr std::size_t update_block_domains = inventory_update_block;
 constexpr std::size_t min_parallel_domains = 4096;
 
 bool valid_volume(double v) {
@@ -104,31 +103,6 @@ void DomainInventory::update_apparent_volumes(std::span<const double> apparent) 
         counters.capacity_change += block.capacity_change;
         counters.floor_capacity += block.floor_capacity;
     }
-}
-
-void DomainInventory::update_apparent_volume(std::size_t d, double apparent,
-                                             InventoryCounters& block) {
-    const double pore_old = pore_volume(d);
-    const bool was_saturated = fluid_volume[d] >= pore_old;
-    apparent_volume[d] = apparent;
-    double pore = pore_volume(d);
-    if (pore < floor_volume[d]) { // the floor [choice]: V_s := V_r - eps phi V_r0
-        solid_volume[d] = apparent_volume[d] - floor_volume[d];
-        const double floored = pore_volume(d);
-        block.floor_capacity += floored - pore;
-        pore = floored;
-        ++block.floor_hits;
-        if (hit_floor[d] == 0) {
-            hit_floor[d] = 1;
-            ++block.floor_domains;
-        }
-    }
-    block.capacity_change += pore - pore_old;
-    if (!was_saturated && fluid_volume[d] >= pore) {
-        ++block.saturated_without_inflow;
-        saturated_dry[d] = 1;
-    }
-    pressure[d] = inventory_pressure(fluid_volume[d], pore, apparent_volume[d], bulk_modulus);
 }
 
 void DomainInventory::fill_to_pressure(int d, double p) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -28,6 +30,19 @@ struct InventoryCounters {
     double floor_capacity = 0.0;  // the part of capacity_change added back by the floor
 };
 
+// The inventory is updated in fixed blocks of this many domains: each block sums its
+// counters in domain order and the blocks are added in order, so the counters are the
+// same on any number of threads and whichever domains of a block are updated.
+inline constexpr std::size_t inventory_update_block = 2048;
+
+// V_p rounded to a multiple of `quantum` (a power of two; 0: V_p itself). The capacity
+// change is summed from these: differences of multiples of one power of two below
+// 2^53 quanta add up without rounding, so the sum telescopes exactly, whatever the order
+// and the steps at which a domain is updated (docs/fluid-model.md).
+inline double quantised_capacity(double pore, double quantum) {
+    return quantum > 0.0 ? std::nearbyint(pore / quantum) * quantum : pore;
+}
+
 // The fluid inventory of every domain, one array per field (plain data like Particles).
 // Fluid is counted only in fluid_volume: every flow moves volume from one entry to
 // another (or to/from a boundary or the injection), so the global balance is exact.
@@ -50,6 +65,10 @@ struct DomainInventory {
     double bulk_modulus = 2.0e9;             // K_f, Pa
     InventoryCounters counters;
     std::vector<InventoryCounters> block_counters; // scratch of update_apparent_volumes
+    // The resolution of counters.capacity_change (a power of two, m^3; 0: unrounded).
+    // Set by the owner (FluidCoupling: 2^-53 of the specimen's volume, rounded up to a
+    // power of two), not saved: the counter then sums exactly (quantised_capacity).
+    double capacity_quantum = 0.0;
 
     std::size_t size() const { return fluid_volume.size(); }
 
@@ -69,6 +88,9 @@ struct DomainInventory {
     // parallel over fixed blocks of domains, with the same results on any number of
     // threads. Throws SimulationError on a non-positive or non-finite volume.
     void update_apparent_volumes(std::span<const double> apparent);
+    // The same rule for one domain (apparent > 0, unchecked), its events added to
+    // `events`: the floor, saturation without inflow, the pressure.
+    void update_apparent_volume(std::size_t d, double apparent, InventoryCounters& events);
 
     // Sets V_f so that domain d is saturated at pressure p >= 0 (tests, a saturated start).
     void fill_to_pressure(int d, double p);
@@ -80,15 +102,45 @@ struct DomainInventory {
     bool saturated(std::size_t d) const { return fluid_volume[d] >= pore_volume(d); }
     double saturation(std::size_t d) const;
     double stored_volume() const; // sum of V_f (compensated)
-
-  private:
-    // One domain's share of update_apparent_volumes, its events counted in `block`.
-    void update_apparent_volume(std::size_t d, double apparent, InventoryCounters& block);
+    // How much V_r can fall before an update of an unsaturated domain has an event (it
+    // hits the floor or saturates without inflow): V_p - max(V_f, floor). <= 0 for a
+    // saturated domain or one at its floor.
+    double event_margin(std::size_t d) const {
+        return pore_volume(d) - std::max(fluid_volume[d], floor_volume[d]);
+    }
 };
 
 // P from one domain's inventory (E17 with the saturation switch of E18).
 inline double inventory_pressure(double fluid, double pore, double apparent, double bulk_modulus) {
     return fluid >= pore ? bulk_modulus * (fluid - pore) / apparent : 0.0;
+}
+
+// Inline: the fluid stage's per-domain pass (apparent_volumes.cpp) calls it for every
+// domain it updates.
+inline void DomainInventory::update_apparent_volume(std::size_t d, double apparent,
+                                                    InventoryCounters& events) {
+    const double pore_old = pore_volume(d);
+    const bool was_saturated = fluid_volume[d] >= pore_old;
+    apparent_volume[d] = apparent;
+    double pore = pore_volume(d);
+    if (pore < floor_volume[d]) { // the floor [choice]: V_s := V_r - eps phi V_r0
+        solid_volume[d] = apparent_volume[d] - floor_volume[d];
+        const double floored = pore_volume(d);
+        events.floor_capacity += floored - pore;
+        pore = floored;
+        ++events.floor_hits;
+        if (hit_floor[d] == 0) {
+            hit_floor[d] = 1;
+            ++events.floor_domains;
+        }
+    }
+    events.capacity_change +=
+        quantised_capacity(pore, capacity_quantum) - quantised_capacity(pore_old, capacity_quantum);
+    if (!was_saturated && fluid_volume[d] >= pore) {
+        ++events.saturated_without_inflow;
+        saturated_dry[d] = 1;
+    }
+    pressure[d] = inventory_pressure(fluid_volume[d], pore, apparent_volume[d], bulk_modulus);
 }
 
 } // namespace hfdem

@@ -535,30 +535,6 @@ void FlowNetwork::find_borehole(const FlowNetworkInput& input) {
     borehole_intact_ = true;
 }
 
-// Shoelace over all corners of a domain, relative to its first corner to keep the
-// round-off at the scale of the pores rather than of the specimen. Hole walks run
-// clockwise and subtract themselves.
-double FlowNetwork::polygon_area(std::int32_t domain, std::span<const Vec2> position) const {
-    const FlowDomain& d = domains_[at(domain)];
-    const Index* p = corner_particle_.data();
-    const Vec2* x = position.data();
-    const Vec2 ref = x[p[d.corner_begin]];
-    double twice = 0.0;
-    for (Index c = d.cycle_begin; c < d.cycle_end; ++c) {
-        // Consecutive corners of a cycle are consecutive particles of the walk.
-        const FlowCycle& cy = cycles_[at(c)];
-        const Vec2 first = x[p[cy.corner_begin]] - ref;
-        Vec2 a = first;
-        for (Index q = cy.corner_begin + 1; q < cy.corner_end; ++q) {
-            const Vec2 b = x[p[q]] - ref;
-            twice += cross(a, b);
-            a = b;
-        }
-        twice += cross(a, first);
-    }
-    return 0.5 * twice;
-}
-
 // Each domain's sum runs in a fixed order on one thread: the same areas for any
 // thread count.
 void FlowNetwork::update_areas(std::span<const Vec2> position) {

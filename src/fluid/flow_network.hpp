@@ -11,6 +11,8 @@
 #include "core/vec2.hpp"
 #include "model/walls.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -112,10 +114,22 @@ class FlowNetwork {
     void rebuild(const FlowNetworkInput& input);
 
     // Recomputes every domain's area from the current positions: O(corners), no
-    // allocation (called every step).
+    // allocation.
     void update_areas(std::span<const Vec2> position);
-    // One domain's polygon area at `position` (outer boundary minus holes), m^2.
+    // One domain's polygon area at `position` (outer boundary minus holes), m^2; inline
+    // (the fluid stage's per-domain pass).
     double polygon_area(std::int32_t domain, std::span<const Vec2> position) const;
+    // The same, stored as the domain's area and returned.
+    double update_area(std::int32_t domain, std::span<const Vec2> position) {
+        const double a = polygon_area(domain, position);
+        domains_[static_cast<std::size_t>(domain)].area = a;
+        return a;
+    }
+    // An upper bound on the length of the domain's boundary walks (outer and holes) at
+    // `position`, m, without square roots: each edge counted as max(|dx|, |dy|) +
+    // 0.41422 min(|dx|, |dy|) (>= its length, at most 8.3 % more). Its own loop, so that
+    // every area comes from the one polygon_area (the same bits under any contraction).
+    double perimeter_bound(std::int32_t domain, std::span<const Vec2> position) const;
 
     std::int32_t particle_count() const { return particle_count_; }
     double width() const { return width_; }
@@ -216,6 +230,53 @@ class FlowNetwork {
     std::vector<std::int32_t> slot_walk_; // layout slot -> walk cycle
     std::vector<std::int32_t> marker_;
 };
+
+// Twice the signed area by the shoelace formula, each cycle's terms relative to the
+// domain's first corner (a closed walk's sum does not depend on the reference point), to
+// keep the round-off at the scale of the pores rather than of the specimen. Hole walks
+// run clockwise and subtract themselves.
+inline double FlowNetwork::polygon_area(std::int32_t domain, std::span<const Vec2> position) const {
+    const FlowDomain& d = domains_[static_cast<std::size_t>(domain)];
+    const std::int32_t* p = corner_particle_.data();
+    const Vec2* x = position.data();
+    const Vec2 ref = x[p[d.corner_begin]];
+    double twice = 0.0;
+    for (std::int32_t c = d.cycle_begin; c < d.cycle_end; ++c) {
+        // Consecutive corners of a cycle are consecutive particles of the walk.
+        const FlowCycle& cy = cycles_[static_cast<std::size_t>(c)];
+        const Vec2 first = x[p[cy.corner_begin]] - ref;
+        Vec2 a = first;
+        for (std::int32_t q = cy.corner_begin + 1; q < cy.corner_end; ++q) {
+            const Vec2 b = x[p[q]] - ref;
+            twice += cross(a, b);
+            a = b;
+        }
+        twice += cross(a, first);
+    }
+    return 0.5 * twice;
+}
+
+inline double FlowNetwork::perimeter_bound(std::int32_t domain,
+                                           std::span<const Vec2> position) const {
+    const FlowDomain& d = domains_[static_cast<std::size_t>(domain)];
+    const std::int32_t* p = corner_particle_.data();
+    const Vec2* x = position.data();
+    // sqrt(a^2 + b^2) <= a + (sqrt(2) - 1) b for a >= b >= 0 (the chord of a convex
+    // function); the constant is rounded up.
+    constexpr double octagon = 0.41421356237309516;
+    double length = 0.0;
+    for (std::int32_t c = d.cycle_begin; c < d.cycle_end; ++c) {
+        const FlowCycle& cy = cycles_[static_cast<std::size_t>(c)];
+        Vec2 a = x[p[cy.corner_end - 1]];
+        for (std::int32_t q = cy.corner_begin; q < cy.corner_end; ++q) {
+            const Vec2 b = x[p[q]];
+            const double dx = std::abs(b.x - a.x), dy = std::abs(b.y - a.y);
+            length += std::max(dx, dy) + octagon * std::min(dx, dy);
+            a = b;
+        }
+    }
+    return length;
+}
 
 // The part of the corner particles' disks that lies inside `domain`'s polygon:
 // sum of r^2 theta / 2 over its corners (theta the corner's arc angle), m^2.

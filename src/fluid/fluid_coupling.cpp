@@ -27,6 +27,13 @@ bool adjoins(bool bonded, bool was_adjoining, double distance_squared, double re
     return was_adjoining && distance_squared < stay * stay;
 }
 
+// The resolution of the capacity change counter: the power of two 2^-53 of the
+// specimen's volume rounded up to a power of two, so that the counter sums exactly while
+// it stays below that volume (domain_inventory.hpp, quantised_capacity).
+double capacity_quantum(double width, double height, double thickness) {
+    return std::ldexp(1.0, std::ilogb(width * height * thickness) + 1 - 53);
+}
+
 } // namespace
 
 void FluidCoupling::start(const FluidParameters& parameters, const Particles& particles,
@@ -65,6 +72,10 @@ void FluidCoupling::start(const FluidParameters& parameters, const Particles& pa
             domain_solid_area(network_, hole, particles.position, particles.radius) * thickness_;
         inventory_.make_open_cavity(hole, solid, parameters_.inventory);
     }
+    inventory_.capacity_quantum = capacity_quantum(width_, height_, thickness_);
+    volumes_ = ApparentVolumes{};
+    volumes_.reset(volume_update_mode(), domains, particles.position,
+                   parameters_.parallel_min_items);
     set_solver_topology(particles.radius);
     balance_.start(inventory_);
     fluid_force_.assign(particles.size(), Vec2{});
@@ -87,9 +98,35 @@ void FluidCoupling::note_broken_bonds(std::span<const std::int32_t> bonds) {
 }
 
 void FluidCoupling::saturate_all() {
+    synchronise(); // every V_r of the last step, to fill to
     for (std::size_t d = 0; d < inventory_.size(); ++d)
         inventory_.fill_to_pressure(static_cast<int>(d), 0.0);
+    volumes_.require_full_pass(); // every domain's state changed
     balance_.start(inventory_);
+}
+
+VolumeUpdate FluidCoupling::volume_update_mode() const {
+    // The wet-region step asks for the domains it reads (VolumeSource); the full step
+    // of the other schemes reads every domain.
+    const bool wet_region =
+        parameters_.solver.scheme == FluidScheme::implicit_euler &&
+        parameters_.solver.linear_solver == FluidLinearSolver::conjugate_gradient;
+    return wet_region ? parameters_.volume_update : VolumeUpdate::every_step;
+}
+
+void FluidCoupling::synchronise() const {
+    if (enabled_)
+        volumes_.synchronise(network_, inventory_, thickness_);
+}
+
+const FlowNetwork& FluidCoupling::network() const {
+    synchronise();
+    return network_;
+}
+
+const DomainInventory& FluidCoupling::inventory() const {
+    synchronise();
+    return inventory_;
 }
 
 bool FluidCoupling::collect_adjoining(const Particles& particles, Bonds& bonds, Contacts& contacts,
@@ -175,6 +212,7 @@ void FluidCoupling::change_topology(const Particles& particles) {
     next.saturated_dry.assign(domains, 0);
     next.bulk_modulus = inventory_.bulk_modulus;
     next.counters = inventory_.counters;
+    next.capacity_quantum = inventory_.capacity_quantum;
 
     // V_f, V_s and the floor are additive and shared by area (spec section 8); the
     // fluid of a region that opened to the outside leaves through the side it met.
@@ -212,6 +250,7 @@ void FluidCoupling::change_topology(const Particles& particles) {
     inventory_ = std::move(next);
     network_pairs_ = pairs_;
     network_position_.assign(position.begin(), position.end());
+    volumes_.reset(volume_update_mode(), domains, position, parameters_.parallel_min_items);
     set_solver_topology(particles.radius);
     ++statistics_.topology_changes;
 }
@@ -248,28 +287,6 @@ void FluidCoupling::set_solver_topology(std::span<const double> radius) {
     domain_volume_scratch_.resize(inventory_.size());
     if (network_.domain_count() > 0)
         solver_.set_topology({network_.domain_count(), node_a_, node_b_});
-}
-
-void FluidCoupling::update_apparent_volumes(std::span<const Vec2> position) {
-    network_.update_areas(position);
-    const auto domains = network_.domains();
-    const auto count = static_cast<std::int64_t>(domains.size());
-    std::int64_t first_bad = count;
-#pragma omp parallel for schedule(static)                                                          \
-    reduction(min                                                                                  \
-              : first_bad) if (count >= parameters_.parallel_min_items)
-    for (std::int64_t d = 0; d < count; ++d) {
-        const double v = domains[static_cast<std::size_t>(d)].area * thickness_;
-        if (!(v > 0.0))
-            first_bad = std::min(first_bad, d); // thrown below, outside the threads
-        domain_volume_scratch_[static_cast<std::size_t>(d)] = v;
-    }
-    if (first_bad < count)
-        throw SimulationError(
-            fmt::format("fluid: domain {} has a non-positive area {:.6g} m^2 (particles "
-                        "crossed a channel: the mechanics went unstable)",
-                        first_bad, domains[static_cast<std::size_t>(first_bad)].area));
-    inventory_.update_apparent_volumes(domain_volume_scratch_);
 }
 
 void FluidCoupling::evaluate_channel(std::size_t k, const Particles& particles, const Bonds& bonds,
@@ -328,6 +345,21 @@ class FluidCoupling::ApertureSource final : public ChannelConductanceSource {
     const Particles& particles_;
     const Bonds& bonds_;
     const Contacts& contacts_;
+};
+
+// What the pressure solver asks for: the inventory entries of the domains it reaches.
+class FluidCoupling::VolumeSource final : public DomainInventorySource {
+  public:
+    explicit VolumeSource(FluidCoupling& fluid) : fluid_(fluid) {}
+    void prepare(int domain) override {
+        fluid_.volumes_.prepare(domain, fluid_.network_, fluid_.inventory_, fluid_.thickness_);
+    }
+    void prepare_all() override {
+        fluid_.volumes_.prepare_all(fluid_.network_, fluid_.inventory_, fluid_.thickness_);
+    }
+
+  private:
+    FluidCoupling& fluid_;
 };
 
 double FluidCoupling::side_pressure(std::int32_t side) const {
@@ -449,14 +481,18 @@ void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& con
     contact_list_revision_ = contact_list_revision;
     lap(times.adjacency);
     if (changed) {
+        // The old network's domains at the last step's positions first: its capacity
+        // changes up to then are counted, as the every-step update counts them.
+        synchronise();
         change_topology(particles);
         lap(times.topology);
     }
-    update_apparent_volumes(particles.position);
+    volumes_.update(network_, inventory_, particles.position, thickness_);
     lap(times.volumes);
     // The apertures: all of them for the explicit scheme, else those the solver asks for
     // (timed with the solve).
     ApertureSource apertures(*this, particles, bonds, contacts);
+    VolumeSource volumes(*this);
     wet_region_step_ = parameters_.solver.scheme == FluidScheme::implicit_euler &&
                        parameters_.solver.linear_solver == FluidLinearSolver::conjugate_gradient;
     if (!wet_region_step_)
@@ -469,7 +505,7 @@ void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& con
         statistics_.last_step =
             wet_region_step_
                 ? solver_.step_wet_region(inventory_, conductance_, apertures,
-                                          parameters_.boundaries, injection, dt, balance_)
+                                          parameters_.boundaries, injection, dt, balance_, &volumes)
                 : solver_.step(inventory_, conductance_, parameters_.boundaries, injection, dt,
                                balance_);
         // A CG stall inside the wet-region step falls back to the full step, which
@@ -494,6 +530,7 @@ void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& con
     lap(times.solve);
     compute_forces(particles);
     lap(times.forces);
+    statistics_.volumes = volumes_.statistics();
     last_dt_ = dt;
     time_ += dt;
     ++statistics_.steps;
@@ -516,6 +553,7 @@ double FluidCoupling::borehole_pressure() const {
 }
 
 FluidState FluidCoupling::state() const {
+    synchronise(); // every V_r of the last step
     FluidState s;
     s.enabled = enabled_;
     s.network_pairs = network_pairs_;
@@ -561,6 +599,12 @@ void FluidCoupling::restore(const FluidParameters& parameters, const FluidState&
             fmt::format("fluid state: {} domains in the inventory, the network has {}",
                         state.inventory.size(), network_.domain_count()));
     inventory_ = state.inventory;
+    inventory_.capacity_quantum = capacity_quantum(width_, height_, thickness_);
+    // The saved entries are those of the last step before the checkpoint (state()
+    // brought them all up to date); the next step updates every domain.
+    volumes_ = ApparentVolumes{};
+    volumes_.reset(volume_update_mode(), inventory_.size(), particles.position,
+                   parameters_.parallel_min_items);
     balance_ = state.balance;
     injection_rate_ = state.injection_rate;
     time_ = state.time;

@@ -8,6 +8,7 @@
 
 #include "core/index_set.hpp"
 #include "core/vec2.hpp"
+#include "fluid/apparent_volumes.hpp"
 #include "fluid/channel_law.hpp"
 #include "fluid/domain_inventory.hpp"
 #include "fluid/domain_transfer.hpp"
@@ -39,6 +40,10 @@ struct FluidParameters {
     // Loops over fewer items run on one thread (as MechanicsParameters); results
     // never depend on it.
     std::int64_t parallel_min_items = 1024;
+    // How the apparent volumes are kept (apparent_volumes.hpp): `lazy` (with the
+    // implicit scheme and CG; the others update every domain every step) or
+    // `every_step`, the reference. The results are the same bit for bit.
+    VolumeUpdate volume_update = VolumeUpdate::lazy;
 };
 
 // Where the pair of one channel is held: bonds()[index] or contacts()[index].
@@ -76,7 +81,9 @@ struct FluidState {
 struct FluidStageTimes {
     double adjacency = 0.0; // flags and the adjoining list
     double topology = 0.0;  // rebuilds, transfers and solver patterns on changes
-    double volumes = 0.0;   // polygon areas and the inventory update
+    // Polygon areas and the inventory update of the step's eager set (the domains the
+    // pressure update reaches beyond it are updated within `solve`).
+    double volumes = 0.0;
     double apertures = 0.0; // E15, E16, E14
     double solve = 0.0;     // the pressure update and the side flows
     double forces = 0.0;    // E19, E20
@@ -90,6 +97,7 @@ struct FluidStageStatistics {
     std::int64_t topology_changes = 0;
     double max_explicit_stable_dt_ratio = 0.0; // max over steps of dt / explicit bound
     FluidStepReport last_step;
+    ApparentVolumeStatistics volumes; // domain updates, full passes (cumulative)
 };
 
 class FluidCoupling {
@@ -139,8 +147,18 @@ class FluidCoupling {
     double channel_flow_rate(std::size_t channel) const;
     // Flow into the specimen through each side in the last step (m^3/s, negative: out).
     const std::array<double, 4>& side_inflow_rate() const { return side_inflow_rate_; }
-    const FlowNetwork& network() const { return network_; }
-    const DomainInventory& inventory() const { return inventory_; }
+    // The network and the inventory after the last step, every domain's area and V_r at
+    // that step's fluid stage: the domains the step left behind (dry, far from any
+    // event, apparent_volumes.hpp) are brought up to date first, which changes no result.
+    const FlowNetwork& network() const;
+    const DomainInventory& inventory() const;
+    // The same without bringing them up to date (for a reader every step): everything is
+    // exact but the areas, apparent_volume and what derives from it (pore_volume,
+    // saturation()) of the unsaturated domains the last step left behind, which may be
+    // those of an earlier step. Exact for every domain: P, V_f, V_s, the floor, the
+    // kinds and flags, saturated(), the event counters; V_r of every saturated domain.
+    const FlowNetwork& network_unsynchronised() const { return network_; }
+    const DomainInventory& inventory_unsynchronised() const { return inventory_; }
     const FluidBalance& balance() const { return balance_; }
     FluidBalanceReport balance_report() const;
     const FluidParameters& parameters() const { return parameters_; }
@@ -171,8 +189,10 @@ class FluidCoupling {
     void rebuild_network(std::span<const Vec2> position, std::span<const double> radius);
     void change_topology(const Particles& particles);
     void set_solver_topology(std::span<const double> radius);
-    void update_apparent_volumes(std::span<const Vec2> position);
-    class ApertureSource; // the ChannelConductanceSource of a step
+    VolumeUpdate volume_update_mode() const;
+    void synchronise() const; // the domains the last step left behind, up to date
+    class ApertureSource;     // the ChannelConductanceSource of a step
+    class VolumeSource;       // the DomainInventorySource of a step
     // E15/E16 and E14 for one channel into aperture_ / conductance_.
     void evaluate_channel(std::size_t k, const Particles& particles, const Bonds& bonds,
                           const Contacts& contacts);
@@ -189,10 +209,13 @@ class FluidCoupling {
     double time_ = 0.0;
     std::vector<std::int32_t> borehole_ring_;
 
-    FlowNetwork network_;
+    // Mutable: brought up to date by the const readers (synchronise), which changes no
+    // result (the entries become what the every-step update writes).
+    mutable FlowNetwork network_;
     FlowNetwork next_network_; // the other buffer of a topology change
     DomainTransfer transfer_;
-    DomainInventory inventory_;
+    mutable DomainInventory inventory_;
+    mutable ApparentVolumes volumes_;
     FluidBalance balance_;
     PressureSolver solver_;
     FluidStageStatistics statistics_;

@@ -74,6 +74,20 @@ class ChannelConductanceSource {
     ~ChannelConductanceSource() = default;
 };
 
+// Brings inventory entries up to date on demand for PressureSolver::step_wet_region,
+// whose caller keeps the apparent volumes of the dry domains outside the wet region
+// from an earlier step (docs/fluid-coupling.md): prepare(d) is called before the step
+// reads anything of domain d but its saturation state (it joins T), prepare_all()
+// before a full step; both may rewrite the entries of the inventory given to the step.
+class DomainInventorySource {
+  public:
+    virtual void prepare(int domain) = 0;
+    virtual void prepare_all() = 0;
+
+  protected:
+    ~DomainInventorySource() = default;
+};
+
 // The pressure update over one step on an abstract domain graph (E14, E17, E18 through
 // the inventory of domain_inventory.hpp). Fluid moves only as channel volumes
 // q_k = C_k (P_a - P_b) dt, each subtracted from one end and added to the other (or
@@ -114,11 +128,14 @@ class PressureSolver {
     // domains T (L and the far ends of the live channels). It requires the pressures of
     // every domain outside T to be current (inventory.update_apparent_volumes() or
     // refresh_pressures() since the last change of V_f), and leaves channel_volumes()
-    // zero outside the live channels.
+    // zero outside the live channels. With `domains`, only the saturation state of
+    // every domain need be current: each domain's entry is asked for (prepare) before
+    // the step reads the rest of it, and prepare_all() comes before a full step.
     FluidStepReport step_wet_region(DomainInventory& inventory, std::span<const double> conductance,
                                     ChannelConductanceSource& source,
                                     const FluidBoundaries& boundaries, const Injection& injection,
-                                    double dt, FluidBalance& balance);
+                                    double dt, FluidBalance& balance,
+                                    DomainInventorySource* domains = nullptr);
     // Whether the last step ran on the wet region (false: a full step, by scheme or
     // after a CG stall); then T (unsorted).
     bool last_step_was_wet_region() const { return last_wet_region_; }
@@ -191,6 +208,7 @@ class PressureSolver {
     std::vector<std::int32_t> new_channels_;          // made live by one make_live
     bool all_channels_dirty_ = false;
     bool last_wet_region_ = false; // a full step ran since the region was last cleared
+    DomainInventorySource* inventory_source_ = nullptr; // during step_wet_region
     std::unique_ptr<Linear> linear_;
 };
 

@@ -24,6 +24,8 @@ std::size_t at(int i) {
 // d joins T: its known part of the balance and its starting point.
 void PressureSolver::touch(int d, const DomainInventory& inventory, const Injection& injection,
                            double dt) {
+    if (inventory_source_ != nullptr)
+        inventory_source_->prepare(d); // before anything of d is read
     const std::size_t i = at(d);
     in_touched_[i] = 1;
     touched_.push_back(d);
@@ -84,8 +86,17 @@ void PressureSolver::make_live(int d, ChannelConductanceSource& source,
 FluidStepReport
 PressureSolver::step_wet_region(DomainInventory& inventory, std::span<const double> conductance,
                                 ChannelConductanceSource& source, const FluidBoundaries& boundaries,
-                                const Injection& injection, double dt, FluidBalance& balance) {
+                                const Injection& injection, double dt, FluidBalance& balance,
+                                DomainInventorySource* domains) {
+    // Asked for by touch() while the region grows; cleared on every way out.
+    struct SourceScope {
+        DomainInventorySource*& slot;
+        ~SourceScope() { slot = nullptr; }
+    } scope{inventory_source_};
     const auto full_step = [&] {
+        inventory_source_ = nullptr;
+        if (domains != nullptr)
+            domains->prepare_all();
         source.evaluate_all();
         for (const int d : touched_)
             in_touched_[at(d)] = 0;
@@ -100,6 +111,7 @@ PressureSolver::step_wet_region(DomainInventory& inventory, std::span<const doub
         options_.linear_solver != FluidLinearSolver::conjugate_gradient)
         return full_step();
     check_step(inventory, conductance, injection, dt);
+    inventory_source_ = domains;
 
     // The region of the last step goes; this step's is grown from its seeds.
     for (const int d : touched_)

@@ -176,8 +176,9 @@ void observe_injection_step(Simulation& sim, const CaseConfig& config, Hydrofrac
         files.snapshot(*before, "before_initiation");
         files.stress_map(*before, "before_initiation");
     }
-    if (rec.fluid_front.observe(fluid.network(), fluid.inventory(), borehole, sim.step_count(),
-                                sim.time(), p)) {
+    // Every step: the saturation states only, which need no synchronised volumes.
+    if (rec.fluid_front.observe(fluid.network_unsynchronised(), fluid.inventory_unsynchronised(),
+                                borehole, sim.step_count(), sim.time(), p)) {
         // The wet-region step keeps only its channels' apertures current.
         fluid.evaluate_all_apertures(sim.particles(), sim.bonds(), sim.contacts());
         rec.boundary_opening = crack_opening(sim.particles(), sim.bonds(), &fluid);

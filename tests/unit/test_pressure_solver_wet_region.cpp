@@ -200,3 +200,86 @@ TEST(PressureSolverWetRegion, ExplicitSchemeAndCholeskyTakeTheFullStep) {
         EXPECT_EQ(source.all_calls, 5);
     }
 }
+
+namespace {
+
+// The caller's side of DomainInventorySource: every domain that is not saturated has its
+// apparent volume poisoned (NaN: saturated() stays false, anything else read from it
+// spreads NaN), and prepare(d) writes the true one back.
+class PoisonedVolumes final : public DomainInventorySource {
+  public:
+    PoisonedVolumes(DomainInventory& inventory, std::vector<double> truth)
+        : inventory_(inventory), truth_(std::move(truth)) {}
+    void prepare(int d) override {
+        inventory_.apparent_volume[static_cast<std::size_t>(d)] =
+            truth_[static_cast<std::size_t>(d)];
+        prepared.push_back(d);
+    }
+    void prepare_all() override {
+        inventory_.apparent_volume = truth_;
+        ++all_calls;
+    }
+    std::vector<int> prepared;
+    int all_calls = 0;
+
+  private:
+    DomainInventory& inventory_;
+    std::vector<double> truth_;
+};
+
+} // namespace
+
+// With a DomainInventorySource the step asks for each domain before it reads anything of
+// it but its saturation state: the other domains' apparent volumes may be anything (here
+// NaN) and the step is still the full step bit for bit.
+TEST(PressureSolverWetRegion, AsksForEachDomainBeforeReadingItsVolume) {
+    const GridCase grid;
+    FluidBoundaries sides{};
+    sides[static_cast<int>(WallSide::left)] = {FluidBoundaryKind::fixed_pressure, 1e5};
+    sides[static_cast<int>(WallSide::right)] = {FluidBoundaryKind::fixed_pressure, 0.0};
+    const Injection injection{grid.nx * (grid.ny / 2) + grid.nx / 2, 1e-9};
+    const int n = grid.nx * grid.ny;
+    SolverRun full{
+        PressureSolver(with(FluidScheme::implicit_euler)), grid.inventory, {}, grid.ch.c};
+    SolverRun wet{PressureSolver(with(FluidScheme::implicit_euler)),
+                  grid.inventory,
+                  {},
+                  std::vector<double>(grid.ch.c.size(), std::numeric_limits<double>::quiet_NaN())};
+    full.solver.set_topology(grid.ch.graph(n));
+    wet.solver.set_topology(grid.ch.graph(n));
+    full.balance.start(full.inventory);
+    wet.balance.start(wet.inventory);
+    TableSource source(grid.ch.c, wet.conductance);
+    Random rng(9);
+    std::vector<double> volume = grid.volume;
+    std::size_t prepared = 0;
+    int switched = 0;
+    for (int step = 0; step < 100; ++step) {
+        for (auto& v : volume)
+            v *= 1.0 + 2e-4 * (rng.uniform(0.0, 1.0) - 0.5);
+        full.inventory.update_apparent_volumes(volume);
+        wet.inventory.update_apparent_volumes(volume);
+        for (std::size_t d = 0; d < volume.size(); ++d)
+            if (!wet.inventory.saturated(d))
+                wet.inventory.apparent_volume[d] = std::numeric_limits<double>::quiet_NaN();
+        PoisonedVolumes volumes(wet.inventory, volume);
+        const FluidStepReport rf = full.solver.step(full.inventory, full.conductance, sides,
+                                                    injection, 0.05, full.balance);
+        const FluidStepReport rw = wet.solver.step_wet_region(
+            wet.inventory, wet.conductance, source, sides, injection, 0.05, wet.balance, &volumes);
+        ASSERT_TRUE(wet.solver.last_step_was_wet_region());
+        expect_identical(full, wet, rf, rw, step);
+        EXPECT_EQ(volumes.all_calls, 0);
+        // Asked for each touched domain once, and for nothing else.
+        std::vector<int> touched(wet.solver.touched_domains().begin(),
+                                 wet.solver.touched_domains().end());
+        std::sort(touched.begin(), touched.end());
+        std::sort(volumes.prepared.begin(), volumes.prepared.end());
+        ASSERT_EQ(volumes.prepared, touched) << "step " << step;
+        prepared += volumes.prepared.size();
+        switched += rw.domains_switched;
+        wet.inventory.apparent_volume = volume; // as the caller's next update finds it
+    }
+    EXPECT_GT(switched, 10);
+    EXPECT_LT(prepared, 100u * static_cast<std::size_t>(n) / 2);
+}
