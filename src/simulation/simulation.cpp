@@ -125,9 +125,15 @@ double Simulation::stable_time_step() {
                              inward_normal(w.side)});
     stable_time_step_estimate_ =
         hfdem::stable_time_step(particles_, couplings, parameters_.damping.scheme);
-    if (parameters_.step_estimate == TimeStepEstimate::spectral)
+    if (parameters_.step_estimate == TimeStepEstimate::spectral) {
+        // The springs' undamped limit: only the pairwise-implicit dashpots keep it (the
+        // case schema's rule says so to users; this guards the library's other callers).
+        if (parameters_.damping.scheme != DashpotScheme::pairwise_implicit)
+            throw std::invalid_argument(
+                "the spectral step estimate needs the pairwise_implicit dashpot scheme");
         stable_time_step_estimate_ =
             spectral_time_step(particles_, couplings, stable_time_step_estimate_);
+    }
     return stable_time_step_estimate_;
 }
 
