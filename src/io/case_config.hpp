@@ -113,11 +113,25 @@ struct InjectionConfig {
     // 1000 MPa/s (1 MPa per ms): 30 MPa take 30 ms, several hundred P-wave transits of
     // the 200 mm specimen (spec section 13), so the mechanics stay quasi-static.
     double pressurizing_rate = 1.0e9;
-    // Stop once the borehole pressure, after its peak, has fallen below this x the peak.
+    // The stop criteria (docs/hydrofrac.md, "When a run ends"); the first that holds at
+    // the end of an output interval ends the run. They are not part of the case's
+    // fingerprint: a finished run resumed with other criteria continues to the new end.
+    //
+    // The source's measurement point (spec section 10): the run goes on after the fluid
+    // first reaches the outline for fluid_boundary_margin x the injection time it took,
+    // so that the pressure's fall after breakdown is on record.
+    bool stop_at_fluid_boundary = true;
+    double fluid_boundary_margin = 0.1;
+    // Stop once the borehole pressure, after its peak, has fallen below this x the peak;
+    // 0: off.
     double stop_pressure_fraction = 0.5;
     double max_time = 0.1; // s of simulated time since the start of injection; 0: no limit
     // Stop when a crack lies within one r_max of the specimen's outline.
-    bool stop_at_edge = true;
+    bool stop_at_edge = false;
+    // The report, not the run: the breakdown is confirmed when the borehole pressure has
+    // fallen below (1 - breakdown_confirmation_drop) x its peak after the peak; otherwise
+    // the peak is a censored maximum (the run ended before it was known to be one).
+    double breakdown_confirmation_drop = 0.1;
 };
 
 // Everything a case file says, in SI units (converted once at load).

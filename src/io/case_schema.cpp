@@ -948,10 +948,24 @@ CaseSchema make_schema() {
         "R. The default (1 MPa per ms) is quasi-static for the mechanics: 30 MPa take 30 ms, "
         "hundreds of P-wave transits of a 200 mm specimen (spec section 13).",
         [](auto& c) -> auto& { return c.injection.pressurizing_rate; }));
+    // The stop criteria and the report's confirmation threshold: outside the fingerprint.
+    const std::size_t first_run_end_key = k.size();
+    k.push_back(choice<bool>(
+        "injection.stop_at_fluid_boundary", {{"true", true}, {"false", false}}, optional_key(),
+        "Stop once the fluid has reached the specimen's outline (the borehole's saturated "
+        "cluster has a channel to a side: the source's measurement point, spec section 10) "
+        "and the margin injection.fluid_boundary_margin has passed (a TOML boolean).",
+        [](auto& c) -> auto& { return c.injection.stop_at_fluid_boundary; }));
     k.push_back(real(
-        "injection.stop_pressure_fraction", none, {gt(0.0), lt(1.0)}, optional_key(),
+        "injection.fluid_boundary_margin", none, non_negative(), optional_key(),
+        "With stop_at_fluid_boundary: the run goes on after the fluid reached the outline for "
+        "this fraction of the injection time that took, so that the pressure's fall after "
+        "breakdown is recorded.",
+        [](auto& c) -> auto& { return c.injection.fluid_boundary_margin; }));
+    k.push_back(real(
+        "injection.stop_pressure_fraction", none, {ge(0.0), lt(1.0)}, optional_key(),
         "Stop once the borehole pressure, after its peak, has fallen below this fraction of "
-        "the peak (checked every output interval).",
+        "the peak (checked every output interval); 0: off.",
         [](auto& c) -> auto& { return c.injection.stop_pressure_fraction; }));
     k.push_back(real(
         "injection.max_time_s", units::s, non_negative(), optional_key(),
@@ -961,6 +975,13 @@ CaseSchema make_schema() {
         "injection.stop_at_edge", {{"true", true}, {"false", false}}, optional_key(),
         "Stop when a crack lies within one r_max of the specimen's outline (a TOML boolean).",
         [](auto& c) -> auto& { return c.injection.stop_at_edge; }));
+    k.push_back(real(
+        "injection.breakdown_confirmation_drop", none, {gt(0.0), lt(1.0)}, optional_key(),
+        "The report's breakdown_confirmed: true once the borehole pressure has fallen below "
+        "(1 - this) x its peak after the peak; otherwise the peak is a censored maximum.",
+        [](auto& c) -> auto& { return c.injection.breakdown_confirmation_drop; }));
+    for (std::size_t i = first_run_end_key; i < k.size(); ++i)
+        k[i].fingerprinted = false;
 
     // [checkpoint]
     k.push_back(real(

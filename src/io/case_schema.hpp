@@ -64,6 +64,10 @@ struct SchemaKey {
     Presence presence;
     std::vector<std::string> choices; // ValueKind::choice only
     std::string doc;
+    // False for the keys that end a run or shape its report but never change a step (the
+    // hydrofrac's stop criteria): they stay out of the checkpoint's case fingerprint, so
+    // that a run resumed with another value continues (docs/long-runs.md).
+    bool fingerprinted = true;
     // Writes a valid value (SI) into the configuration.
     std::function<void(CaseConfig&, const SchemaValue&)> store;
     // Reads the value back (SI); nullopt when the field is unset (an optional field).

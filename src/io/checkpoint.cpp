@@ -28,7 +28,7 @@ std::uint64_t case_fingerprint(const CaseConfig& config) {
     std::string text;
     auto it = std::back_inserter(text);
     for (const SchemaKey& key : case_schema().keys) {
-        if (key.table() == "checkpoint" || key.path == "title")
+        if (key.table() == "checkpoint" || key.path == "title" || !key.fingerprinted)
             continue;
         const auto value = key.fetch(config);
         if (!value)

@@ -96,6 +96,12 @@ std::string csv_value(const std::optional<double>& value) {
 std::string csv_value(const std::optional<long long>& value) {
     return value ? fmt::format("{}", *value) : "";
 }
+std::string cell(const std::optional<bool>& value) {
+    return value ? (*value ? "yes" : "no") : "-";
+}
+std::string csv_value(const std::optional<bool>& value) {
+    return value ? (*value ? "true" : "false") : "";
+}
 std::string csv_text(const std::string& text) {
     if (text.find_first_of(",\"\n") == std::string::npos)
         return text;
@@ -266,11 +272,17 @@ CaseRow read_case_row(const fs::path& case_dir, const std::string& name) {
     row.particles = number<long long>(s, "particles");
     row.initiation_pressure_mpa = number<double>(s, "crack_initiation_pressure_mpa");
     row.breakdown_pressure_mpa = number<double>(s, "breakdown_pressure_mpa");
+    if (const auto it = s.find("breakdown_confirmed"); it != s.end() && it->is_boolean())
+        row.breakdown_confirmed = it->get<bool>();
     row.cracks_tensile = number<long long>(s, "cracks_tensile");
     row.cracks_shear = number<long long>(s, "cracks_shear");
     row.tensile_percent = number<double>(s, "tensile_percent");
     row.total_crack_length_mm = number<double>(s, "total_crack_length_mm");
     row.fracture_azimuth_deg = number<double>(s, "fracture_azimuth_deg");
+    row.fluid_at_boundary_time_since_injection_s =
+        number<double>(s, "fluid_at_boundary_time_since_injection_s");
+    row.mean_crack_aperture_at_boundary_mm =
+        number<double>(s, "mean_crack_aperture_at_boundary_mm");
     row.wall_time_s = number<double>(s, "wall_time_s");
     row.stop_reason = s.value("stop_reason", std::string());
     return row;
@@ -293,35 +305,50 @@ std::string comparison_markdown(const std::vector<CaseRow>& rows) {
         "# Comparison of the cases\n\n"
         "Written by `hfdem cases` from each case's summary.json (docs/hydrofrac.md): the "
         "borehole pressure at the first crack after injection started (initiation) and its "
-        "peak (breakdown), the crack counts over the whole catalogue, the sum of the crack "
-        "widths (length), the fracture azimuth from +x, the run's wall time and why it "
-        "stopped. '-': no value (no crack, or no report).\n\n"
-        "| case | status | particles | initiation (MPa) | breakdown (MPa) | tensile | shear | "
-        "tensile (%) | crack length (mm) | azimuth (deg) | wall time (s) | stop reason |\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+        "peak (breakdown) and whether the pressure fell clearly below it afterwards "
+        "(confirmed; 'no': a censored maximum), the crack counts over the whole catalogue, "
+        "the sum of the crack widths (length), the fracture azimuth from +x, the time from "
+        "the start of injection to the fluid at the boundary and the mean crack aperture "
+        "then (the source's measurement point), the run's wall time and why it stopped. "
+        "'-': no value (no crack, the fluid never at the boundary, or no report).\n\n"
+        "| case | status | particles | initiation (MPa) | breakdown (MPa) | confirmed | "
+        "tensile | shear | tensile (%) | crack length (mm) | azimuth (deg) | fluid at "
+        "boundary (ms) | aperture there (um) | wall time (s) | stop reason |\n"
+        "|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+    const auto times_1000 = [](const std::optional<double>& v) {
+        return v ? std::optional(1000.0 * *v) : std::nullopt;
+    };
     for (const CaseRow& r : rows)
-        out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                           markdown_text(r.name), markdown_text(status_text(r)), cell(r.particles),
-                           cell(r.initiation_pressure_mpa, 2), cell(r.breakdown_pressure_mpa, 2),
-                           cell(r.cracks_tensile), cell(r.cracks_shear), cell(r.tensile_percent, 1),
-                           cell(r.total_crack_length_mm, 1), cell(r.fracture_azimuth_deg, 1),
-                           cell(r.wall_time_s, 1),
-                           r.stop_reason.empty() ? "-" : markdown_text(r.stop_reason));
+        out += fmt::format(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            markdown_text(r.name), markdown_text(status_text(r)), cell(r.particles),
+            cell(r.initiation_pressure_mpa, 2), cell(r.breakdown_pressure_mpa, 2),
+            cell(r.breakdown_confirmed), cell(r.cracks_tensile), cell(r.cracks_shear),
+            cell(r.tensile_percent, 1), cell(r.total_crack_length_mm, 1),
+            cell(r.fracture_azimuth_deg, 1),
+            cell(times_1000(r.fluid_at_boundary_time_since_injection_s), 2),
+            cell(times_1000(r.mean_crack_aperture_at_boundary_mm), 2), cell(r.wall_time_s, 1),
+            r.stop_reason.empty() ? "-" : markdown_text(r.stop_reason));
     return out;
 }
 
 std::string comparison_csv(const std::vector<CaseRow>& rows) {
     std::string out = "case,status,particles,initiation_pressure_mpa,breakdown_pressure_mpa,"
-                      "cracks_tensile,cracks_shear,tensile_percent,total_crack_length_mm,"
-                      "fracture_azimuth_deg,wall_time_s,stop_reason,failure\n";
+                      "breakdown_confirmed,cracks_tensile,cracks_shear,tensile_percent,"
+                      "total_crack_length_mm,fracture_azimuth_deg,"
+                      "fluid_at_boundary_time_since_injection_s,"
+                      "mean_crack_aperture_at_boundary_mm,wall_time_s,stop_reason,failure\n";
     for (const CaseRow& r : rows)
-        out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(r.name),
-                           case_status_name(r.status), csv_value(r.particles),
-                           csv_value(r.initiation_pressure_mpa),
-                           csv_value(r.breakdown_pressure_mpa), csv_value(r.cracks_tensile),
-                           csv_value(r.cracks_shear), csv_value(r.tensile_percent),
-                           csv_value(r.total_crack_length_mm), csv_value(r.fracture_azimuth_deg),
-                           csv_value(r.wall_time_s), csv_text(r.stop_reason), csv_text(r.failure));
+        out +=
+            fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(r.name),
+                        case_status_name(r.status), csv_value(r.particles),
+                        csv_value(r.initiation_pressure_mpa), csv_value(r.breakdown_pressure_mpa),
+                        csv_value(r.breakdown_confirmed), csv_value(r.cracks_tensile),
+                        csv_value(r.cracks_shear), csv_value(r.tensile_percent),
+                        csv_value(r.total_crack_length_mm), csv_value(r.fracture_azimuth_deg),
+                        csv_value(r.fluid_at_boundary_time_since_injection_s),
+                        csv_value(r.mean_crack_aperture_at_boundary_mm), csv_value(r.wall_time_s),
+                        csv_text(r.stop_reason), csv_text(r.failure));
     return out;
 }
 

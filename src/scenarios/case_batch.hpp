@@ -62,11 +62,15 @@ struct CaseRow {
     std::optional<long long> particles;
     std::optional<double> initiation_pressure_mpa;
     std::optional<double> breakdown_pressure_mpa;
+    std::optional<bool> breakdown_confirmed; // false: a censored maximum
     std::optional<long long> cracks_tensile;
     std::optional<long long> cracks_shear;
     std::optional<double> tensile_percent;
     std::optional<double> total_crack_length_mm;
     std::optional<double> fracture_azimuth_deg;
+    // The source's measurement point (null: the fluid never got there).
+    std::optional<double> fluid_at_boundary_time_since_injection_s;
+    std::optional<double> mean_crack_aperture_at_boundary_mm;
     std::optional<double> wall_time_s;
     std::string stop_reason;
 };

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <iostream>
 #include <memory>
 #include <string>
 #include <utility>
@@ -162,14 +163,12 @@ void observe_injection_step(Simulation& sim, const CaseConfig& config, Hydrofrac
         rec.peak_in_interval = true;
     const CrackCatalogue& cracks = sim.cracks();
     rec.counts.observe(cracks);
-    if (rec.edge.observe(cracks) && config.injection.stop_at_edge && rec.stop_reason.empty())
-        rec.stop_reason = fmt::format("a crack reached within r_max of the specimen edge at "
-                                      "step {}",
-                                      sim.step_count());
+    rec.edge.observe(cracks);
     const std::int32_t borehole = fluid.borehole_domain();
     if (rec.first_crack.observe(cracks)) {
         rec.initiation_saturated_area =
             saturated_area(fluid.inventory(), config.rock.thickness, borehole);
+        rec.initiation_opening = crack_opening(sim.particles(), sim.bonds(), nullptr);
         // The state of the step before the first crack, replayed from the interval's start.
         const auto before =
             replay_to(config, rec.interval_state, cracks[*rec.first_crack.index].step);
@@ -182,7 +181,34 @@ void observe_injection_step(Simulation& sim, const CaseConfig& config, Hydrofrac
         // The wet-region step keeps only its channels' apertures current.
         fluid.evaluate_all_apertures(sim.particles(), sim.bonds(), sim.contacts());
         rec.boundary_opening = crack_opening(sim.particles(), sim.bonds(), &fluid);
+        rec.boundary_saturated_area =
+            saturated_area(fluid.inventory(), config.rock.thickness, borehole);
     }
+}
+
+// The first of the case's stop criteria that holds now, at the end of an output interval
+// (docs/hydrofrac.md, "When a run ends"); "" when none does.
+std::string stop_criterion_met(const Simulation& sim, const CaseConfig& config,
+                               const HydrofracRecorder& rec) {
+    const InjectionConfig& injection = config.injection;
+    const double injected_for = sim.time() - rec.injection_time;
+    if (injection.stop_at_edge && rec.edge.index)
+        return fmt::format("a crack reached within r_max of the specimen edge at step {}",
+                           sim.cracks()[*rec.edge.index].step + 1);
+    const FluidAtBoundary& front = rec.fluid_front;
+    if (injection.stop_at_fluid_boundary && front.step &&
+        injected_for >= (1.0 + injection.fluid_boundary_margin) * (front.time - rec.injection_time))
+        return fmt::format("the fluid reached the boundary at step {}, and the margin of {} x the "
+                           "injection time to it has passed",
+                           *front.step, injection.fluid_boundary_margin);
+    if (injection.stop_pressure_fraction > 0.0 &&
+        fell_below_peak(rec.peak, sim.fluid().borehole_pressure(), sim.time(),
+                        injection.stop_pressure_fraction))
+        return fmt::format("the borehole pressure fell below {} x its peak",
+                           injection.stop_pressure_fraction);
+    if (injection.max_time > 0.0 && injected_for >= injection.max_time)
+        return "injection.max_time_s reached";
+    return {};
 }
 
 // The end of an output interval: the health check, the sample, the stop criteria, the
@@ -191,14 +217,7 @@ void end_interval(Simulation& sim, const CaseConfig& config, HydrofracRecorder& 
                   RunSession& session, RunLoop& loop) {
     session.check_health(sim);
     rec.samples.push_back(take_sample(sim, confinement_walls(config)[0], rec.counts));
-    const InjectionConfig& injection = config.injection;
-    if (rec.stop_reason.empty() && fell_below_peak(rec.peak, sim.fluid().borehole_pressure(),
-                                                   sim.time(), injection.stop_pressure_fraction))
-        rec.stop_reason = fmt::format("the borehole pressure fell below {} x its peak",
-                                      injection.stop_pressure_fraction);
-    if (rec.stop_reason.empty() && injection.max_time > 0.0 &&
-        sim.time() - rec.injection_time >= injection.max_time)
-        rec.stop_reason = "injection.max_time_s reached";
+    rec.stop_reason = stop_criterion_met(sim, config, rec);
     if (rec.peak_in_interval)
         std::swap(rec.peak_state, rec.interval_state);
     rec.peak_in_interval = false;
@@ -257,6 +276,20 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     else
         owned = start_hydrofrac(config, rec, session);
     Simulation& sim = *owned;
+    if (rec.phase == HydrofracPhase::finished) {
+        // A finished run resumed: the stop criteria are outside the case's fingerprint, and
+        // one whose criteria no longer hold (a later max_time_s, the edge stop off)
+        // continues from its last interval's end as if it had never stopped.
+        const std::string ended = rec.stop_reason;
+        rec.stop_reason = stop_criterion_met(sim, config, rec);
+        if (rec.stop_reason.empty()) {
+            rec.phase = HydrofracPhase::injection;
+            // Said even when quiet, like the resume itself: a log shows that the run went on.
+            std::cerr << fmt::format("[hydrofrac] the run had ended ({}), but none of the case's "
+                                     "stop criteria holds now: it continues\n",
+                                     ended);
+        }
+    }
     session.set_health_limits(platen_health_limits(sim));
     const RunFiles files{config, options, rec};
     const auto checkpoint_now = [&] {
@@ -300,16 +333,20 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     // a resumed run takes them again at its end.
     HydrofracRecorder report = std::move(rec);
     const RunFiles report_files{config, options, report};
-    if (report.peak.step == sim.step_count())
+    FractureMoment breakdown;
+    if (report.peak.step == sim.step_count()) {
         report_files.snapshot(sim, "breakdown");
-    else
-        report_files.snapshot(
-            *replay_to(config, report.peak_in_interval ? report.interval_state : report.peak_state,
-                       report.peak.step),
-            "breakdown");
+        breakdown = fracture_moment_now(sim, config.rock.thickness);
+    } else {
+        const auto at_peak =
+            replay_to(config, report.peak_in_interval ? report.interval_state : report.peak_state,
+                      report.peak.step);
+        report_files.snapshot(*at_peak, "breakdown");
+        breakdown = fracture_moment_now(*at_peak, config.rock.thickness);
+    }
     report_files.snapshot(sim, "final");
     end.wall_seconds = session.total_wall_seconds();
-    return hydrofrac_result(config, sim, report, end);
+    return hydrofrac_result(config, sim, report, breakdown, end);
 }
 
 } // namespace hfdem

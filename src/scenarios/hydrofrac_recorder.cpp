@@ -12,7 +12,7 @@ namespace hfdem {
 // the codec and hydrofrac_section_version follow.
 static_assert(aggregate_field_count<HydrofracSample>() == 11 && sizeof(HydrofracSample) == 112,
               "HydrofracSample changed: update the hydrofrac section's codec and version");
-static_assert(aggregate_field_count<HydrofracRecorder>() == 26,
+static_assert(aggregate_field_count<HydrofracRecorder>() == 28,
               "HydrofracRecorder changed: update the hydrofrac section's codec and version");
 static_assert(aggregate_field_count<CrackNearEdge>() == 5 &&
                   aggregate_field_count<FirstCrack>() == 2 &&
@@ -48,6 +48,21 @@ HydrofracSample get_sample(BinaryReader& r) {
     return s;
 }
 
+void put(BinaryWriter& w, const CrackOpening& o) {
+    w.u64(o.broken_pairs);
+    w.f64(o.mean_opening);
+    w.u64(o.channels);
+    w.f64(o.mean_channel_aperture);
+}
+CrackOpening get_crack_opening(BinaryReader& r) {
+    CrackOpening o;
+    o.broken_pairs = static_cast<std::size_t>(r.u64());
+    o.mean_opening = r.f64();
+    o.channels = static_cast<std::size_t>(r.u64());
+    o.mean_channel_aperture = r.f64();
+    return o;
+}
+
 // A saved state, or a mark that it is the checkpoint's own engine state.
 void put_state(BinaryWriter& w, const SimulationState& state, bool is_current) {
     w.boolean(is_current);
@@ -78,6 +93,9 @@ void put(BinaryWriter& w, const HydrofracRecorder& h, std::int64_t current_step)
     w.u64(h.first_crack.catalogue_start);
     put_optional_index(w, h.first_crack.index);
     w.f64(h.initiation_saturated_area);
+    w.boolean(h.initiation_opening.has_value());
+    if (h.initiation_opening)
+        put(w, *h.initiation_opening);
     for (double v : {h.edge.width, h.edge.height, h.edge.distance})
         w.f64(v);
     w.u64(h.edge.checked);
@@ -86,10 +104,9 @@ void put(BinaryWriter& w, const HydrofracRecorder& h, std::int64_t current_step)
     w.i64(h.fluid_front.step.value_or(0));
     w.f64(h.fluid_front.time);
     w.f64(h.fluid_front.borehole_pressure);
-    w.u64(h.boundary_opening.broken_pairs);
-    w.f64(h.boundary_opening.mean_opening);
-    w.u64(h.boundary_opening.channels);
-    w.f64(h.boundary_opening.mean_channel_aperture);
+    put(w, h.boundary_opening);
+    w.boolean(h.boundary_saturated_area.has_value());
+    w.f64(h.boundary_saturated_area.value_or(0.0));
     w.text(h.stop_reason);
     put_state(w, h.interval_state, h.interval_state.step == current_step);
     // While the peak is in the current interval its state is the interval's start.
@@ -98,7 +115,8 @@ void put(BinaryWriter& w, const HydrofracRecorder& h, std::int64_t current_step)
     w.list(h.snapshots, [&](const SnapshotEntry& e) { put(w, e); });
 }
 
-HydrofracRecorder get_recorder(BinaryReader& r, const SimulationState& current) {
+HydrofracRecorder get_recorder(BinaryReader& r, std::uint32_t version,
+                               const SimulationState& current) {
     HydrofracRecorder h;
     h.phase = r.enumeration<HydrofracPhase>(3, "hydrofrac phase");
     h.porosity = r.f64();
@@ -119,6 +137,8 @@ HydrofracRecorder get_recorder(BinaryReader& r, const SimulationState& current) 
     h.first_crack.catalogue_start = static_cast<std::size_t>(r.u64());
     h.first_crack.index = get_optional_index(r);
     h.initiation_saturated_area = r.f64();
+    if (version >= 2 && r.boolean())
+        h.initiation_opening = get_crack_opening(r);
     for (double* v : {&h.edge.width, &h.edge.height, &h.edge.distance})
         *v = r.f64();
     h.edge.checked = static_cast<std::size_t>(r.u64());
@@ -129,10 +149,13 @@ HydrofracRecorder get_recorder(BinaryReader& r, const SimulationState& current) 
         h.fluid_front.step = boundary_step;
     h.fluid_front.time = r.f64();
     h.fluid_front.borehole_pressure = r.f64();
-    h.boundary_opening.broken_pairs = static_cast<std::size_t>(r.u64());
-    h.boundary_opening.mean_opening = r.f64();
-    h.boundary_opening.channels = static_cast<std::size_t>(r.u64());
-    h.boundary_opening.mean_channel_aperture = r.f64();
+    h.boundary_opening = get_crack_opening(r);
+    if (version >= 2) {
+        const bool known = r.boolean();
+        const double area = r.f64();
+        if (known)
+            h.boundary_saturated_area = area;
+    }
     h.stop_reason = r.text("stop-reason length");
     h.interval_state = get_state(r, current);
     const bool peak_state_is_interval = r.boolean() ? true : false;
@@ -172,12 +195,13 @@ ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder, std::int64_
 
 HydrofracRecorder read_hydrofrac_section(const Checkpoint& checkpoint,
                                          const std::string& file_name) {
-    return decode_scenario_section(checkpoint.scenario, hydrofrac_section_name,
-                                   hydrofrac_section_version, file_name, [&](BinaryReader& r) {
-                                       HydrofracRecorder h = get_recorder(r, checkpoint.simulation);
-                                       check(h, checkpoint.simulation);
-                                       return h;
-                                   });
+    return decode_scenario_section(
+        checkpoint.scenario, hydrofrac_section_name, hydrofrac_section_oldest_version,
+        hydrofrac_section_version, file_name, [&](BinaryReader& r, std::uint32_t version) {
+            HydrofracRecorder h = get_recorder(r, version, checkpoint.simulation);
+            check(h, checkpoint.simulation);
+            return h;
+        });
 }
 
 } // namespace hfdem

@@ -4,6 +4,7 @@
 #include "io/summary.hpp"
 #include "scenarios/summary_keys.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <iterator>
@@ -56,7 +57,76 @@ std::optional<double> fracture_azimuth(const CrackCatalogue& cracks) {
     return angle;
 }
 
+FractureMoment fracture_moment_now(const Simulation& sim, double thickness) {
+    const FluidCoupling& fluid = sim.fluid();
+    const CrackOpening opening = crack_opening(sim.particles(), sim.bonds(), nullptr);
+    FractureMoment m;
+    m.step = sim.step_count();
+    m.time = sim.time();
+    m.borehole_pressure = fluid.borehole_pressure();
+    if (opening.broken_pairs > 0)
+        m.mean_crack_aperture = opening.mean_opening;
+    m.saturated_area = saturated_area(fluid.inventory(), thickness, fluid.borehole_domain());
+    return m;
+}
+
+double fall_after_peak(const std::vector<HydrofracSample>& samples, const PeakTracker& peak,
+                       double final_pressure) {
+    if (!(peak.value > 0.0))
+        return 0.0;
+    double lowest = final_pressure;
+    for (const HydrofracSample& s : samples)
+        if (s.time > peak.time)
+            lowest = std::min(lowest, s.borehole_pressure);
+    return std::max(0.0, 1.0 - lowest / peak.value);
+}
+
 namespace {
+
+// The cracks of the catalogue formed in the steps before `step`, totalled.
+struct CrackTotals {
+    std::int64_t tensile = 0;
+    std::int64_t shear = 0;
+    double energy_tensile = 0.0; // J
+    double energy_shear = 0.0;   // J
+    double length = 0.0;         // m
+};
+
+CrackTotals crack_totals(const CrackCatalogue& cracks, std::int64_t before_step) {
+    CrackTotals t;
+    for (const auto& c : cracks) {
+        if (c.step >= before_step)
+            continue;
+        if (c.mode == CrackMode::tensile) {
+            ++t.tensile;
+            t.energy_tensile += c.energy;
+        } else {
+            ++t.shear;
+            t.energy_shear += c.energy;
+        }
+        t.length += c.length;
+    }
+    return t;
+}
+
+// A milestone of summary.json's "milestones": the moment and the catalogue's totals then.
+nlohmann::ordered_json milestone_json(const FractureMoment& m, const CrackCatalogue& cracks,
+                                      double injection_time) {
+    const CrackTotals t = crack_totals(cracks, m.step);
+    Summary s;
+    s.value("step", m.step);
+    s.quantity("time", m.time, unit::second);
+    s.quantity("time_since_injection", m.time - injection_time, unit::second);
+    s.quantity("borehole_pressure", m.borehole_pressure, unit::mpa);
+    s.value("cracks_tensile", t.tensile);
+    s.value("cracks_shear", t.shear);
+    s.quantity("crack_energy_tensile", t.energy_tensile, unit::joule);
+    s.quantity("crack_energy_shear", t.energy_shear, unit::joule);
+    s.quantity("total_crack_length", t.length, unit::mm);
+    s.quantity("mean_crack_aperture", m.mean_crack_aperture, unit::mm);
+    s.quantity("saturated_area", m.saturated_area, unit::mm2);
+    return std::move(s.json());
+}
 
 // The keys every hydrofrac summary starts with.
 void common_keys(Summary& s, const CaseConfig& config, const Simulation& sim,
@@ -91,21 +161,12 @@ ScenarioResult final_state(const Simulation& sim, const CaseConfig& config, Summ
 } // namespace
 
 ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
-                                const HydrofracRecorder& rec, const RunEnd& end) {
+                                const HydrofracRecorder& rec, const FractureMoment& breakdown,
+                                const RunEnd& end) {
     const FluidCoupling& fluid = sim.fluid();
     const FluidBalanceReport balance = fluid.balance_report();
-    std::int64_t tensile = 0, shear = 0;
-    double energy_tensile = 0.0, energy_shear = 0.0, length = 0.0;
-    for (const auto& c : sim.cracks()) {
-        if (c.mode == CrackMode::tensile) {
-            ++tensile;
-            energy_tensile += c.energy;
-        } else {
-            ++shear;
-            energy_shear += c.energy;
-        }
-        length += c.length;
-    }
+    const CrackTotals all = crack_totals(sim.cracks(), sim.step_count());
+    const std::int64_t tensile = all.tensile, shear = all.shear;
     const std::int64_t total = tensile + shear;
     // The first crack after injection (spec section 10's initiation): its step and time
     // are those at the start of the step in which the bond broke, its pressure the one
@@ -123,6 +184,32 @@ ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
         return front.step ? std::optional(value) : std::nullopt;
     };
     const CrackOpening& opening = rec.boundary_opening;
+    const double fall = fall_after_peak(rec.samples, rec.peak, fluid.borehole_pressure());
+
+    // The milestones (spec section 10's measurement points).
+    auto milestones = nlohmann::ordered_json::object();
+    const CrackCatalogue& cracks = sim.cracks();
+    if (first) {
+        FractureMoment m{first->step + 1, first->time, first->borehole_pressure, std::nullopt,
+                         rec.initiation_saturated_area};
+        if (rec.initiation_opening && rec.initiation_opening->broken_pairs > 0)
+            m.mean_crack_aperture = rec.initiation_opening->mean_opening;
+        milestones["initiation"] = milestone_json(m, cracks, rec.injection_time);
+    } else {
+        milestones["initiation"] = nullptr;
+    }
+    milestones["breakdown"] = milestone_json(breakdown, cracks, rec.injection_time);
+    if (front.step) {
+        FractureMoment m{*front.step, front.time, front.borehole_pressure, std::nullopt,
+                         rec.boundary_saturated_area};
+        if (opening.broken_pairs > 0)
+            m.mean_crack_aperture = opening.mean_opening;
+        milestones["fluid_at_boundary"] = milestone_json(m, cracks, rec.injection_time);
+    } else {
+        milestones["fluid_at_boundary"] = nullptr;
+    }
+    milestones["end"] =
+        milestone_json(fracture_moment_now(sim, config.rock.thickness), cracks, rec.injection_time);
 
     Summary s;
     common_keys(s, config, sim, rec);
@@ -147,7 +234,11 @@ ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
                unit::second);
     s.quantity("first_crack_distance_from_centre", first_distance, unit::mm);
     s.value("crack_initiation_step", first ? nlohmann::ordered_json(first->step) : nullptr);
+    // The peak of the borehole pressure; a breakdown only once the pressure has fallen
+    // clearly below it afterwards, a censored maximum otherwise.
     s.quantity("breakdown_pressure", rec.peak.value, unit::mpa);
+    s.value("breakdown_confirmed", fall > config.injection.breakdown_confirmation_drop);
+    s.value("pressure_fall_after_peak_percent", 100.0 * fall);
     s.value("breakdown_step", rec.peak.step);
     s.quantity("breakdown_time", rec.peak.time, unit::second);
     s.quantity("breakdown_time_since_injection", rec.peak.time - rec.injection_time, unit::second);
@@ -157,9 +248,9 @@ ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
     s.value("cracks_shear", shear);
     s.value("tensile_percent",
             total > 0 ? 100.0 * static_cast<double>(tensile) / static_cast<double>(total) : 0.0);
-    s.quantity("crack_energy_tensile", energy_tensile, unit::joule);
-    s.quantity("crack_energy_shear", energy_shear, unit::joule);
-    s.quantity("total_crack_length", length, unit::mm);
+    s.quantity("crack_energy_tensile", all.energy_tensile, unit::joule);
+    s.quantity("crack_energy_shear", all.energy_shear, unit::joule);
+    s.quantity("total_crack_length", all.length, unit::mm);
     s.quantity("fracture_azimuth", fracture_azimuth(sim.cracks()), unit::degree);
     // Spec section 10: the fluid front and the crack aperture when it reaches the outline.
     s.value("fluid_at_boundary_step", front.step ? nlohmann::ordered_json(*front.step) : nullptr);
@@ -181,6 +272,9 @@ ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
     s.quantity("saturated_area_before_injection", rec.saturated_area_before, unit::mm2);
     s.quantity("saturated_area_at_initiation",
                first ? std::optional(rec.initiation_saturated_area) : std::nullopt, unit::mm2);
+    s.quantity("saturated_area_at_boundary",
+               front.step ? rec.boundary_saturated_area : std::nullopt, unit::mm2);
+    s.value("milestones", std::move(milestones));
     s.quantity("kirsch_rms_error", rec.kirsch_rms_error, unit::mpa);
     s.value("kirsch_values", rec.kirsch_values);
     s.quantity("stress_map_spacing", config.output.stress_map_spacing, unit::mm);

@@ -31,10 +31,34 @@ struct RunEnd {
     int threads = 1;
 };
 
+// The fracture at a moment of the injection (a milestone of the report: initiation,
+// breakdown, the fluid at the boundary, the end), the part measured on the state then;
+// the crack counts, energies and length come from the catalogue's cracks of the steps
+// before `step`. nullopt: not known (no broken pair; a run resumed from a checkpoint
+// older than the quantity).
+struct FractureMoment {
+    std::int64_t step = 0; // engine steps done
+    double time = 0.0;     // s, the run's clock
+    double borehole_pressure = 0.0;
+    std::optional<double> mean_crack_aperture; // m, spec section 10's mean max(0, d - d0)
+    std::optional<double> saturated_area;      // m^2, the borehole's domain left out
+};
+
+// The moment of `simulation` as it is now.
+FractureMoment fracture_moment_now(const Simulation& simulation, double thickness);
+
+// Whether the peak `breakdown_pressure` is confirmed as a breakdown: some later sample of
+// the borehole pressure (or `final_pressure`) below (1 - drop) x the peak. Returns the
+// largest relative fall after the peak (0 without a later sample).
+double fall_after_peak(const std::vector<HydrofracSample>& samples, const PeakTracker& peak,
+                       double final_pressure);
+
 // The result of a run that got to the injection: the summary, the time series and the
-// final state (the snapshots are the recorder's).
+// final state (the snapshots are the recorder's); `breakdown` is the moment of the
+// pressure's peak (replayed by the caller: it is known only at the end).
 ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& simulation,
-                                const HydrofracRecorder& recorder, const RunEnd& end);
+                                const HydrofracRecorder& recorder, const FractureMoment& breakdown,
+                                const RunEnd& end);
 // The partial result of a run stopped while confining (no fluid yet).
 ScenarioResult confinement_partial_result(const CaseConfig& config, const Simulation& simulation,
                                           const HydrofracRecorder& recorder, const RunEnd& end);

@@ -70,13 +70,15 @@ TEST(CaseBatchTable, FromSyntheticSummaries) {
     // A finished case with every value.
     write(out / "A1-low" / "summary.json", R"({"scenario": "hydrofrac", "particles": 6512,
         "crack_initiation_pressure_mpa": 12.5, "breakdown_pressure_mpa": 17.25,
-        "cracks_tensile": 30, "cracks_shear": 10, "tensile_percent": 75.0,
+        "breakdown_confirmed": true, "fluid_at_boundary_time_since_injection_s": 0.0255,
+        "mean_crack_aperture_at_boundary_mm": 0.00625, "cracks_tensile": 30, "cracks_shear": 10, "tensile_percent": 75.0,
         "total_crack_length_mm": 61.5, "fracture_azimuth_deg": 3.25, "wall_time_s": 1234.5,
         "interrupted": false, "stop_reason": "crack at the specimen's edge"})");
     // A finished case without any crack: initiation and azimuth are null.
     write(out / "B1-high" / "summary.json", R"({"particles": 18003,
         "crack_initiation_pressure_mpa": null, "breakdown_pressure_mpa": 40.0,
-        "cracks_tensile": 0, "cracks_shear": 0, "tensile_percent": null,
+        "breakdown_confirmed": false, "fluid_at_boundary_time_since_injection_s": null,
+        "mean_crack_aperture_at_boundary_mm": null, "cracks_tensile": 0, "cracks_shear": 0, "tensile_percent": null,
         "total_crack_length_mm": 0.0, "fracture_azimuth_deg": null, "wall_time_s": 20.0,
         "interrupted": false, "stop_reason": "max_time_s reached"})");
     // A failed case: no summary, the batch's record of the child's exit.
@@ -101,6 +103,11 @@ TEST(CaseBatchTable, FromSyntheticSummaries) {
     EXPECT_DOUBLE_EQ(*rows[0].breakdown_pressure_mpa, 17.25);
     EXPECT_EQ(*rows[0].cracks_tensile, 30);
     EXPECT_EQ(*rows[0].cracks_shear, 10);
+    EXPECT_TRUE(*rows[0].breakdown_confirmed);
+    EXPECT_DOUBLE_EQ(*rows[0].fluid_at_boundary_time_since_injection_s, 0.0255);
+    EXPECT_DOUBLE_EQ(*rows[0].mean_crack_aperture_at_boundary_mm, 0.00625);
+    EXPECT_FALSE(*rows[1].breakdown_confirmed);
+    EXPECT_FALSE(rows[1].mean_crack_aperture_at_boundary_mm.has_value());
     EXPECT_FALSE(rows[1].initiation_pressure_mpa.has_value());
     EXPECT_FALSE(rows[1].fracture_azimuth_deg.has_value());
     EXPECT_EQ(rows[2].status, hfdem::CaseStatus::failed);
@@ -112,22 +119,25 @@ TEST(CaseBatchTable, FromSyntheticSummaries) {
     const auto csv = lines(read(out / "comparison.csv"));
     ASSERT_EQ(csv.size(), 6u);
     EXPECT_EQ(csv[0], "case,status,particles,initiation_pressure_mpa,breakdown_pressure_mpa,"
-                      "cracks_tensile,cracks_shear,tensile_percent,total_crack_length_mm,"
-                      "fracture_azimuth_deg,wall_time_s,stop_reason,failure");
-    EXPECT_EQ(csv[1],
-              "A1-low,finished,6512,12.5,17.25,30,10,75,61.5,3.25,1234.5,crack at the specimen's "
-              "edge,");
-    EXPECT_EQ(csv[2], "B1-high,finished,18003,,40,0,0,,0,,20,max_time_s reached,");
+                      "breakdown_confirmed,cracks_tensile,cracks_shear,tensile_percent,"
+                      "total_crack_length_mm,fracture_azimuth_deg,"
+                      "fluid_at_boundary_time_since_injection_s,mean_crack_aperture_at_boundary_"
+                      "mm,wall_time_s,stop_reason,failure");
+    EXPECT_EQ(csv[1], "A1-low,finished,6512,12.5,17.25,true,30,10,75,61.5,3.25,0.0255,0.00625,"
+                      "1234.5,crack at the specimen's edge,");
+    EXPECT_EQ(csv[2], "B1-high,finished,18003,,40,false,0,0,,0,,,,20,max_time_s reached,");
     // The failure's message holds a comma: quoted.
-    EXPECT_EQ(csv[3], "A2-low,failed,,,,,,,,,,,\"exit 3: hfdem: run stopped: unstable, step 7\"");
-    EXPECT_EQ(csv[5], "X,not run,,,,,,,,,,,");
+    EXPECT_EQ(csv[3],
+              "A2-low,failed,,,,,,,,,,,,,,\"exit 3: hfdem: run stopped: unstable, step 7\"");
+    EXPECT_EQ(csv[5], "X,not run,,,,,,,,,,,,,,");
 
     const std::string md = read(out / "comparison.md");
-    EXPECT_NE(md.find("| A1-low | finished | 6512 | 12.50 | 17.25 | 30 | 10 | 75.0 | 61.5 | 3.2 | "
-                      "1234.5 | crack at the specimen's edge |"),
+    EXPECT_NE(md.find("| A1-low | finished | 6512 | 12.50 | 17.25 | yes | 30 | 10 | 75.0 | 61.5 | "
+                      "3.2 | 25.50 | 6.25 | 1234.5 | crack at the specimen's edge |"),
               std::string::npos)
         << md;
-    EXPECT_NE(md.find("| B1-high | finished | 18003 | - | 40.00 | 0 | 0 | - | 0.0 | - | 20.0 |"),
+    EXPECT_NE(md.find("| B1-high | finished | 18003 | - | 40.00 | no | 0 | 0 | - | 0.0 | - | - | - "
+                      "| 20.0 |"),
               std::string::npos)
         << md;
     EXPECT_NE(md.find("| A2-low | failed: exit 3: hfdem: run stopped: unstable, step 7 |"),

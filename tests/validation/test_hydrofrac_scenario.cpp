@@ -42,6 +42,7 @@ ramp_steps = 5000
 [injection]
 pressurizing_rate_mpa_s = 20000.0
 max_time_s = 0.02
+stop_at_edge = true
 )";
 
 std::string read(const fs::path& path) {
@@ -336,9 +337,10 @@ TEST(HydrofracScenario, TinySpecimenFracturesFromTheBoreholeAndReportsConsistent
 TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
     const fs::path dir = hfdem::test::scratch_directory("hydrofrac", "boundary");
     std::string text = tiny_case;
-    const std::string from = "max_time_s = 0.02\n";
+    const std::string from = "max_time_s = 0.02\nstop_at_edge = true\n";
     text.replace(text.find(from), from.size(),
-                 "max_time_s = 0.003\nstop_at_edge = false\nstop_pressure_fraction = 0.01\n");
+                 "max_time_s = 0.003\nstop_at_edge = false\nstop_at_fluid_boundary = "
+                 "false\nstop_pressure_fraction = 0.01\n");
     // And a snapshot every 2000 injection steps (the injection lasts about 7200).
     const std::string output = "interval_steps = 200\n";
     text.replace(text.find(output), output.size(),
@@ -384,6 +386,99 @@ TEST(HydrofracScenario, FluidReachesTheBoundaryAndTheCrackApertureIsReported) {
         EXPECT_GE(entries[k].timestep, entries[k - 1].timestep) << entries[k].file;
     for (const auto& e : entries)
         EXPECT_NO_THROW(hfdem::test::read_vtp(dir / "out" / e.file)) << e.file;
+}
+
+// The source's measurement point (spec section 10): with the edge stop off and the
+// default stop at the fluid boundary, the run goes on after the fluid reached a side for
+// the margin (0.1 x the injection time to it) and stops there; the milestones hold the
+// catalogue's totals up to their steps, recomputed here from cracks.csv, and the
+// breakdown is confirmed by a fall of the borehole pressure in timeseries.csv. Quiet.
+TEST(HydrofracScenario, RunEndsAMarginAfterTheFluidReachesTheBoundaryWithItsMilestones) {
+    const fs::path dir = hfdem::test::scratch_directory("hydrofrac", "measurement-point");
+    std::string text = tiny_case;
+    const std::string from = "stop_at_edge = true\n";
+    text.replace(text.find(from), from.size(),
+                 "stop_at_edge = false\nstop_pressure_fraction = 0\n");
+    const Outcome o = run_case(dir, text, "--quiet --no-plots");
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    const auto s = nlohmann::json::parse(read(dir / "out" / "summary.json"));
+    ASSERT_TRUE(s["fluid_at_boundary_step"].is_number()) << s.dump(2);
+    const std::int64_t boundary_step = s["fluid_at_boundary_step"];
+    EXPECT_EQ(s["stop_reason"].get<std::string>(),
+              "the fluid reached the boundary at step " + std::to_string(boundary_step) +
+                  ", and the margin of 0.1 x the injection time to it has passed");
+    // Stopped at the first output interval (200 steps) past the margin.
+    const double to_boundary = s["fluid_at_boundary_time_since_injection_s"];
+    const double injected_for =
+        s["simulated_time_s"].get<double>() - s["injection_start_time_s"].get<double>();
+    const double dt = s["time_step_s"];
+    EXPECT_GE(injected_for, 1.1 * to_boundary);
+    EXPECT_LT(injected_for, 1.1 * to_boundary + 200.0 * dt * (1.0 + 1e-9));
+
+    const auto& m = s["milestones"];
+    for (const char* name : {"initiation", "breakdown", "fluid_at_boundary", "end"})
+        ASSERT_TRUE(m[name].is_object()) << name << ": " << m.dump(2);
+    EXPECT_EQ(m["fluid_at_boundary"]["step"].get<std::int64_t>(), boundary_step);
+    EXPECT_EQ(m["initiation"]["step"].get<std::int64_t>(),
+              s["crack_initiation_step"].get<std::int64_t>() + 1);
+    EXPECT_EQ(m["breakdown"]["step"].get<std::int64_t>(), s["breakdown_step"].get<std::int64_t>());
+    EXPECT_EQ(m["end"]["step"].get<std::int64_t>(), s["steps"].get<std::int64_t>());
+    EXPECT_EQ(m["initiation"]["borehole_pressure_mpa"], s["crack_initiation_pressure_mpa"]);
+    EXPECT_EQ(m["breakdown"]["borehole_pressure_mpa"], s["breakdown_pressure_mpa"]);
+    EXPECT_EQ(m["fluid_at_boundary"]["mean_crack_aperture_mm"],
+              s["mean_crack_aperture_at_boundary_mm"]);
+    EXPECT_EQ(m["fluid_at_boundary"]["saturated_area_mm2"], s["saturated_area_at_boundary_mm2"]);
+    EXPECT_EQ(m["initiation"]["saturated_area_mm2"], s["saturated_area_at_initiation_mm2"]);
+    EXPECT_EQ(m["end"]["cracks_tensile"], s["cracks_tensile"]);
+    EXPECT_EQ(m["end"]["total_crack_length_mm"], s["total_crack_length_mm"]);
+    EXPECT_EQ(m["end"]["borehole_pressure_mpa"], s["final_borehole_pressure_mpa"]);
+
+    // Each milestone's totals are those of the cracks of the steps before it.
+    const Table cracks = read_table(dir / "out" / "cracks.csv");
+    std::int64_t previous = -1;
+    for (const char* name : {"initiation", "breakdown", "fluid_at_boundary", "end"}) {
+        const std::int64_t step = m[name]["step"];
+        EXPECT_GE(step, previous) << name;
+        previous = step;
+        std::int64_t tensile = 0, shear = 0;
+        double length = 0.0, energy = 0.0;
+        for (std::size_t k = 0; k < cracks.rows.size(); ++k) {
+            if (cracks.number(k, "step") >= static_cast<double>(step))
+                continue;
+            (cracks.rows[k][cracks.column("mode")] == "tensile" ? tensile : shear)++;
+            length += cracks.number(k, "length_mm");
+            energy += cracks.number(k, "energy_j");
+        }
+        EXPECT_EQ(m[name]["cracks_tensile"].get<std::int64_t>(), tensile) << name;
+        EXPECT_EQ(m[name]["cracks_shear"].get<std::int64_t>(), shear) << name;
+        EXPECT_NEAR(m[name]["total_crack_length_mm"].get<double>(), length, 1e-5 * length) << name;
+        EXPECT_NEAR(m[name]["crack_energy_tensile_j"].get<double>() +
+                        m[name]["crack_energy_shear_j"].get<double>(),
+                    energy, 1e-5 * energy + 1e-12)
+            << name;
+    }
+    EXPECT_GE(m["initiation"]["cracks_tensile"].get<std::int64_t>() +
+                  m["initiation"]["cracks_shear"].get<std::int64_t>(),
+              1);
+    // Open cracks and a growing wet region: apertures and saturated areas positive.
+    for (const char* name : {"initiation", "breakdown", "fluid_at_boundary", "end"})
+        EXPECT_GT(m[name]["mean_crack_aperture_mm"].get<double>(), 0.0) << name;
+    EXPECT_GT(m["fluid_at_boundary"]["saturated_area_mm2"].get<double>(),
+              m["initiation"]["saturated_area_mm2"].get<double>());
+
+    // The confirmation: the largest fall of the borehole pressure after the peak, from the
+    // time series, against the report's figure and flag (a 10 % fall confirms).
+    const Table series = read_table(dir / "out" / "timeseries.csv");
+    const double peak = s["breakdown_pressure_mpa"];
+    const double peak_time = s["breakdown_time_s"];
+    double lowest = s["final_borehole_pressure_mpa"];
+    for (std::size_t k = 0; k < series.rows.size(); ++k)
+        if (series.number(k, "time_s") > peak_time)
+            lowest = std::min(lowest, series.number(k, "borehole_pressure_mpa"));
+    const double fall = 100.0 * (1.0 - lowest / peak);
+    EXPECT_NEAR(s["pressure_fall_after_peak_percent"].get<double>(), fall, 1e-6);
+    EXPECT_EQ(s["breakdown_confirmed"].get<bool>(), fall > 10.0);
+    EXPECT_TRUE(s["breakdown_confirmed"].get<bool>()) << "measured fall " << fall << " %";
 }
 
 // The checks of the larger steps: the semi-implicit dashpots and the pairwise-implicit

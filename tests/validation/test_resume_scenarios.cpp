@@ -70,6 +70,7 @@ ramp_steps = 3000
 pressurizing_rate_mpa_s = 40000.0
 max_time_s = 0.003
 stop_at_edge = false
+stop_at_fluid_boundary = false
 stop_pressure_fraction = 0.01
 [checkpoint]
 interval_steps = 1200
@@ -749,6 +750,32 @@ TEST_F(HydrofracResume, ResumingTheFinishedRunReproducesItsResults) {
     ASSERT_EQ(again.exit_code, 0) << again.output;
     EXPECT_EQ(resumed_step(again.output), ref_.steps()) << again.output;
     expect_same_results(out, ref_.out, ref_.fingerprint, "the finished run resumed");
+}
+
+// The stop criteria are outside the case's fingerprint (docs/long-runs.md): a run that
+// ended on an earlier max_time_s, resumed with the reference's case, continues from its
+// last interval's end to the reference's results, as if it had never stopped.
+TEST_F(HydrofracResume, AFinishedRunResumedWithALaterStopContinuesToTheLaterResults) {
+    std::string text = hydrofrac_case;
+    const std::string from = "max_time_s = 0.003\n";
+    text.replace(text.find(from), from.size(), "max_time_s = 0.002\n");
+    const fs::path earlier_case = ref_.dir / "earlier-stop.toml";
+    write(earlier_case, text);
+    ASSERT_EQ(case_fingerprint(load_case_file(earlier_case.string())), ref_.fingerprint);
+    const fs::path out = ref_.dir / "later-stop";
+    const Finished earlier =
+        run_to_end(run_arguments(earlier_case, out), ref_.dir / "earlier-stop.log");
+    ASSERT_EQ(earlier.exit_code, 0) << earlier.output;
+    const auto stopped = nlohmann::json::parse(read(out / "summary.json"));
+    ASSERT_EQ(stopped["stop_reason"], "injection.max_time_s reached");
+    ASSERT_LT(stopped["steps"].get<std::int64_t>(), ref_.steps() - 1000);
+
+    const Finished later = run_to_end(with(run_arguments(ref_.case_file, out), "--resume"),
+                                      ref_.dir / "later-stop.log");
+    ASSERT_EQ(later.exit_code, 0) << later.output;
+    EXPECT_EQ(resumed_step(later.output), stopped["steps"].get<std::int64_t>()) << later.output;
+    EXPECT_NE(later.output.find("it continues"), std::string::npos) << later.output;
+    expect_same_results(out, ref_.out, ref_.fingerprint, "the run resumed with a later stop");
 }
 
 TEST_F(PermeabilityResume, ResumingTheFinishedTestReproducesItsResults) {
