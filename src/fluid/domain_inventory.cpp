@@ -48,6 +48,7 @@ void DomainInventory::initialise(std::span<const double> apparent_volume0,
     hit_floor.assign(n, 0);
     saturated_dry.assign(n, 0);
     bulk_modulus = fluid_bulk_modulus;
+    porosity_capacity = hfdem::porosity_capacity(params);
     counters = {};
     for (std::size_t d = 0; d < n; ++d) {
         check_volume(apparent_volume[d], d);

@@ -9,17 +9,34 @@
 
 namespace hfdem {
 
+// How a rock domain's pore capacity V_p follows its apparent volume V_r (spec section
+// 8; docs/fluid-model.md, "Pore capacity").
+enum class PoreCapacity : std::uint8_t {
+    // V_p = V_r - V_s with V_s = (1 - phi) V_r0 fixed: the particles are rigid, so an
+    // opening is void to be filled one for one (E17's dV_r); the default.
+    skeleton,
+    // V_p = phi V_r: the source's saturation E18 read literally, an opening adds only
+    // phi dV_r of capacity.
+    porosity,
+};
+
 // Modelling choices of the inventory (spec section 8, [choice] reading of E17-E18).
 struct InventoryParameters {
     double porosity = 0.002;         // phi: the assumed porosity (Table 1 lists 0.2 %)
     double initial_saturation = 0.1; // S_0: V_f = S_0 phi V_r0 in every rock domain
     double floor_fraction = 0.1;     // eps: the pore capacity never falls below eps phi V_r0
+    PoreCapacity pore_capacity = PoreCapacity::skeleton;
 };
 
 enum class DomainKind : std::uint8_t {
     rock,   // a pore domain between particles: V_s = (1 - phi) V_r0
     cavity, // an open cavity (the borehole): V_s given by the caller, starts full at 0 Pa
 };
+
+// DomainInventory::porosity_capacity under `params`.
+inline double porosity_capacity(const InventoryParameters& params) {
+    return params.pore_capacity == PoreCapacity::porosity ? params.porosity : 0.0;
+}
 
 // Events of the floor rule and of the capacity change, cumulative since initialise().
 struct InventoryCounters {
@@ -69,6 +86,9 @@ struct DomainInventory {
     // Set by the owner (FluidCoupling: 2^-53 of the specimen's volume, rounded up to a
     // power of two), not saved: the counter then sums exactly (quantised_capacity).
     double capacity_quantum = 0.0;
+    // phi under PoreCapacity::porosity (a rock domain's V_s follows (1 - phi) V_r), 0
+    // under skeleton. Set by initialise(), not saved: a restored owner sets it again.
+    double porosity_capacity = 0.0;
 
     std::size_t size() const { return fluid_volume.size(); }
 
@@ -98,6 +118,13 @@ struct DomainInventory {
     // Recomputes every pressure from the inventory (after V_f or V_s changed).
     void refresh_pressures();
 
+    // Under PoreCapacity::porosity, a rock domain's V_s := (1 - phi) V_r (V_p = phi V_r);
+    // nothing under skeleton. After every change of apparent_volume[d].
+    void follow_capacity_rule(std::size_t d) {
+        if (porosity_capacity > 0.0 && kind[d] == DomainKind::rock)
+            solid_volume[d] = (1.0 - porosity_capacity) * apparent_volume[d];
+    }
+
     double pore_volume(std::size_t d) const { return apparent_volume[d] - solid_volume[d]; }
     bool saturated(std::size_t d) const { return fluid_volume[d] >= pore_volume(d); }
     double saturation(std::size_t d) const;
@@ -122,6 +149,7 @@ inline void DomainInventory::update_apparent_volume(std::size_t d, double appare
     const double pore_old = pore_volume(d);
     const bool was_saturated = fluid_volume[d] >= pore_old;
     apparent_volume[d] = apparent;
+    follow_capacity_rule(d);
     double pore = pore_volume(d);
     if (pore < floor_volume[d]) { // the floor [choice]: V_s := V_r - eps phi V_r0
         solid_volume[d] = apparent_volume[d] - floor_volume[d];

@@ -213,6 +213,7 @@ void FluidCoupling::change_topology(const Particles& particles) {
     next.bulk_modulus = inventory_.bulk_modulus;
     next.counters = inventory_.counters;
     next.capacity_quantum = inventory_.capacity_quantum;
+    next.porosity_capacity = inventory_.porosity_capacity;
 
     // V_f, V_s and the floor are additive and shared by area (spec section 8); the
     // fluid of a region that opened to the outside leaves through the side it met.
@@ -244,6 +245,8 @@ void FluidCoupling::change_topology(const Particles& particles) {
     const std::int32_t hole = next_network_.borehole_domain();
     if (!borehole_ring_.empty() && hole >= 0)
         next.kind[at(hole)] = DomainKind::cavity;
+    for (std::size_t d = 0; d < domains; ++d)
+        next.follow_capacity_rule(d);
     next.refresh_pressures();
 
     std::swap(network_, next_network_);
@@ -600,6 +603,7 @@ void FluidCoupling::restore(const FluidParameters& parameters, const FluidState&
                         state.inventory.size(), network_.domain_count()));
     inventory_ = state.inventory;
     inventory_.capacity_quantum = capacity_quantum(width_, height_, thickness_);
+    inventory_.porosity_capacity = porosity_capacity(parameters_.inventory);
     // The saved entries are those of the last step before the checkpoint (state()
     // brought them all up to date); the next step updates every domain.
     volumes_ = ApparentVolumes{};

@@ -811,6 +811,15 @@ CaseSchema make_schema() {
         "fluid.floor_fraction", none, {gt(0.0), le(1.0)}, optional_key(),
         "eps: a domain's pore capacity never falls below eps phi V_r0.",
         [](auto& c) -> auto& { return c.fluid.inventory.floor_fraction; }));
+    k.push_back(choice<PoreCapacity>(
+        "fluid.pore_capacity",
+        {{"skeleton", PoreCapacity::skeleton}, {"porosity", PoreCapacity::porosity}},
+        optional_key(),
+        "How a rock domain's pore capacity V_p follows its apparent volume V_r: \"skeleton\" "
+        "(V_p = V_r - (1 - phi) V_r0: rigid particles, an opening is void filled one for one, "
+        "as E17's dV_r) or \"porosity\" (V_p = phi V_r: the saturation E18 read literally); "
+        "docs/fluid-model.md.",
+        [](auto& c) -> auto& { return c.fluid.inventory.pore_capacity; }));
     k.push_back(real(
         "fluid.separation_limit_fraction", none, {ge(0.0), lt(0.8)}, optional_key(),
         "g_s / r_min: a pair stays adjoining (a channel) until its gap exceeds g_s; at most "

@@ -37,9 +37,9 @@ static_assert(aggregate_field_count<SimulationState>() == 18,
               "SimulationState changed: update the checkpoint codec and version");
 static_assert(aggregate_field_count<FluidState>() == 15,
               "FluidState changed: update the checkpoint codec and version");
-// DomainInventory's 11th and 12th fields are not saved: block_counters is scratch, and
-// capacity_quantum is set by the owner (FluidCoupling::restore).
-static_assert(aggregate_field_count<DomainInventory>() == 12,
+// DomainInventory's 11th to 13th fields are not saved: block_counters is scratch, and
+// capacity_quantum and porosity_capacity are set by the owner (FluidCoupling::restore).
+static_assert(aggregate_field_count<DomainInventory>() == 13,
               "DomainInventory changed: update the checkpoint codec and version");
 static_assert(aggregate_field_count<InventoryCounters>() == 5 && sizeof(InventoryCounters) == 40,
               "InventoryCounters changed: update the checkpoint codec and version");

@@ -100,6 +100,39 @@ TEST(DomainInventory, ApparentVolumeChangesCapacityOneForOne) {
     EXPECT_NEAR(inv.counters.capacity_change, 2e-10, 1e-21);
 }
 
+// The literal E18 capacity (fluid.pore_capacity = "porosity"): V_p = phi V_r, so an
+// opening dV_r adds phi dV_r of capacity, a saturated domain's pressure falls by
+// (K_f phi + P) dV_r / V_r (E17 with the capacity change phi dV_r), and the saturation of a
+// dry one is V_f / (phi V_r); a cavity keeps its true cavity.
+TEST(DomainInventory, PorosityCapacityFollowsPhiTimesTheApparentVolume) {
+    InventoryParameters p = params();
+    p.pore_capacity = PoreCapacity::porosity;
+    DomainInventory inv;
+    const std::vector<double> vr = {vr0, vr0};
+    inv.initialise(vr, p, kf);
+    EXPECT_EQ(inv.porosity_capacity, phi);
+    inv.make_open_cavity(1, 0.5 * vr0, p);
+    InventoryCounters events;
+    // Dry: opened by 1 %, V_p = phi V_r and S = V_f / (phi V_r).
+    inv.update_apparent_volume(0, 1.01 * vr0, events);
+    EXPECT_NEAR(inv.pore_volume(0), phi * 1.01 * vr0, 1e-22);
+    EXPECT_NEAR(inv.saturation(0), s0 / 1.01, 1e-12);
+    // Saturated at 10 MPa, opened by dV = 1e-4 V_r: P falls by K_f phi dV / V_r.
+    inv.fill_to_pressure(0, 10e6);
+    const double v = inv.apparent_volume[0], dv = 1e-4 * v;
+    inv.update_apparent_volume(0, v + dv, events);
+    const double expected = kf * (inv.fluid_volume[0] - phi * (v + dv)) / (v + dv);
+    EXPECT_NEAR(inv.pressure[0], expected, 1e-6);
+    // To first order (K_f phi + P) dV / V: the capacity term and that of V_r in the
+    // denominator; the skeleton rule's (K_f + P) dV / V is 143 times larger here.
+    const double fall = (kf * phi + 10e6) * dv / v;
+    EXPECT_NEAR(10e6 - inv.pressure[0], fall, 1e-3 * fall);
+    EXPECT_LT(10e6 - inv.pressure[0], (kf + 10e6) * dv / v / 100.0);
+    // The cavity: V_s stays the ring's part, V_p grows one for one.
+    inv.update_apparent_volume(1, 1.01 * vr0, events);
+    EXPECT_NEAR(inv.pore_volume(1), 0.51 * vr0, 1e-20);
+}
+
 TEST(DomainInventory, FloorResetsSolidVolumeAndCounts) {
     // eps = 0.05: the floor is V_p = 0.05 phi V_r0 = 1e-10, below V_f0 = S_0 phi V_r0 = 2e-10.
     DomainInventory inv = one_domain(0.05);
