@@ -622,6 +622,15 @@ CaseSchema make_schema() {
         "Seed of the packing's random generator: the same seed gives the same "
         "specimen.",
         [](auto& c) -> auto& { return c.packing.seed; }));
+    k.push_back(choice<BoreholeRingSize>(
+        "specimen.borehole_ring",
+        {{"mean_radius", BoreholeRingSize::mean_radius},
+         {"min_radius", BoreholeRingSize::min_radius}},
+        optional_key(),
+        "The borehole ring's equal disks: \"mean_radius\", the count whose radius is closest "
+        "to (r_min + r_max) / 2, or \"min_radius\", the smallest radius >= r_min (the finest "
+        "ring); docs/packing.md, \"Ring radius\".",
+        [](auto& c) -> auto& { return c.packing.ring_size; }));
     k.push_back(real(
         "specimen.contact_tolerance_mm", mm, positive(), optional_key(),
         "Two particles touch (and are bonded) when their gap is below this.",

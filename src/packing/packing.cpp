@@ -509,7 +509,7 @@ BoreholeRing validate(const PackingParameters& par) {
     if (hole >= size)
         reject("the borehole (diameter " + describe(hole) +
                ") must be smaller than the specimen (" + describe(size) + ")");
-    const BoreholeRing ring = choose_borehole_ring(0.5 * hole, r_min, r_max);
+    const BoreholeRing ring = choose_borehole_ring(0.5 * hole, r_min, r_max, par.ring_size);
     const double ring_outer = 0.5 * hole + 2.0 * ring.radius;
     if (ring_outer + 2.0 * r_max > 0.5 * size)
         reject("the borehole (diameter " + describe(hole) + ") is too large for the specimen (" +
@@ -520,24 +520,32 @@ BoreholeRing validate(const PackingParameters& par) {
 
 } // namespace
 
-BoreholeRing choose_borehole_ring(double hole_radius, double radius_min, double radius_max) {
+BoreholeRing choose_borehole_ring(double hole_radius, double radius_min, double radius_max,
+                                  BoreholeRingSize size) {
     if (!std::isfinite(hole_radius) || !(hole_radius > 0.0))
         throw std::invalid_argument("choose_borehole_ring: the hole radius must be positive");
-    const double target = 0.5 * (radius_min + radius_max);
+    const bool finest = size == BoreholeRingSize::min_radius;
+    const double target = finest ? radius_min : 0.5 * (radius_min + radius_max);
     const auto radius_for = [&](int n) {
         const double s = std::sin(pi / n);
         return hole_radius * s / (1.0 - s);
     };
     // The radius decreases with the count; the count for the target radius, as a real
-    // number, is pi / asin(target / (hole_radius + target)). Check its neighbours.
+    // number, is pi / asin(target / (hole_radius + target)). Check its neighbours: the
+    // closest radius, or (finest) the smallest not below r_min.
     const double n_real = pi / std::asin(target / (hole_radius + target));
     const int n_low = std::max(3, static_cast<int>(std::floor(n_real)) - 1);
     BoreholeRing best;
     for (int n = n_low; n <= n_low + 3; ++n) {
         const double r = radius_for(n);
-        if (best.count == 0 || std::abs(r - target) < std::abs(best.radius - target))
+        const bool better =
+            finest ? r >= radius_min && (best.count == 0 || r < best.radius)
+                   : best.count == 0 || std::abs(r - target) < std::abs(best.radius - target);
+        if (better)
             best = {n, r};
     }
+    if (best.count == 0) // finest, and even n_low's radius is below r_min (n_low = 3)
+        best = {n_low, radius_for(n_low)};
     if (!(best.radius >= radius_min && best.radius <= radius_max)) {
         std::ostringstream out;
         out << "choose_borehole_ring: no ring of equal tangent disks with radii in [" << radius_min

@@ -20,8 +20,16 @@ struct SpecimenShape {
     Vec2 centre() const;
 };
 
+// The size of the borehole ring's disks (docs/packing.md, "Ring radius") [choice].
+enum class BoreholeRingSize : std::uint8_t {
+    mean_radius, // closest to (r_min + r_max) / 2: the ring looks like the rest of the rock
+    min_radius,  // the smallest >= r_min: the finest ring, which resolves the hoop-stress
+                 // gradient at the wall best
+};
+
 struct PackingParameters {
     SpecimenShape shape;
+    BoreholeRingSize ring_size = BoreholeRingSize::mean_radius;
     double radius_min = 0.5e-3; // m
     double radius_max = 2.5e-3; // m
     std::uint64_t seed = 1;
@@ -61,7 +69,8 @@ struct BoreholeRing {
     int count = 0;
     double radius = 0.0;
 };
-BoreholeRing choose_borehole_ring(double hole_radius, double radius_min, double radius_max);
+BoreholeRing choose_borehole_ring(double hole_radius, double radius_min, double radius_max,
+                                  BoreholeRingSize size = BoreholeRingSize::mean_radius);
 
 // Constructive packing of spec section 7 ("disk-first with max-fit", see
 // docs/packing.md): deterministic for a seed. Throws std::invalid_argument on

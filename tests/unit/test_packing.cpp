@@ -291,6 +291,20 @@ TEST(PackingRing, HandDerivedRingForTheReferenceBorehole) {
     EXPECT_DOUBLE_EQ(b.radius, 10 * mm * s / (1 - s));
 }
 
+TEST(PackingRing, FinestRingForTheReferenceBorehole) {
+    // 20 mm hole, the smallest radius >= r_min = 0.5 mm: sin(pi/N) = 0.5 / 10.5 gives
+    // N = 65.95, so N = 65 (66 disks would be below r_min) and r = 10 sin(pi/65) / (1 -
+    // sin(pi/65)) = 0.50766 mm.
+    const BoreholeRing a =
+        choose_borehole_ring(10 * mm, 0.5 * mm, 2.5 * mm, BoreholeRingSize::min_radius);
+    EXPECT_EQ(a.count, 65);
+    const double s = std::sin(pi / 65);
+    EXPECT_DOUBLE_EQ(a.radius, 10 * mm * s / (1 - s));
+    EXPECT_NEAR(a.radius, 0.50766 * mm, 1e-8);
+    const double s66 = std::sin(pi / 66);
+    EXPECT_LT(10 * mm * s66 / (1 - s66), 0.5 * mm);
+}
+
 TEST(PackingRing, RadiusIsTheClosestToMidRange) {
     for (const double hole : {3 * mm, 4 * mm, 10 * mm, 17 * mm}) {
         const BoreholeRing ring = choose_borehole_ring(hole, 0.5 * mm, 1.0 * mm);
