@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Writes the case files of the one-factor-at-a-time sensitivity study (docs/sensitivity.md).
 
 Each case is a reference case (examples/reference) with one modelling choice changed
