@@ -42,9 +42,29 @@ void make_run_figures(const std::string& out_dir, bool quiet) {
     }
 }
 
-int command_run(const std::string& case_file, const std::string& out_dir, int threads, bool quiet,
-                bool overwrite, bool resume, bool plots) {
-    const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
+std::vector<hfdem::CaseOverride> case_overrides(const std::vector<std::string>& assignments) {
+    std::vector<hfdem::CaseOverride> overrides;
+    for (const std::string& a : assignments)
+        overrides.push_back(hfdem::parse_case_override(a));
+    return overrides;
+}
+
+// " --set 'a=1' --set 'b=2'": the overrides as a shell would take them back.
+std::string set_arguments(const std::vector<std::string>& sets) {
+    std::string out;
+    for (const std::string& s : sets) {
+        std::string quoted = "'";
+        for (char c : s)
+            quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        out += " --set " + quoted + "'";
+    }
+    return out;
+}
+
+int command_run(const std::string& case_file, const std::vector<std::string>& sets,
+                const std::string& out_dir, int threads, bool quiet, bool overwrite, bool resume,
+                bool plots) {
+    const hfdem::CaseConfig config = hfdem::load_case_file(case_file, case_overrides(sets));
     hfdem::validate_case_with_specimen(config); // before anything is written
     hfdem::prepare_output_directory(out_dir, resume      ? hfdem::OutputMode::resume
                                              : overwrite ? hfdem::OutputMode::overwrite
@@ -63,9 +83,9 @@ int command_run(const std::string& case_file, const std::string& out_dir, int th
     if (result.stop_signal != 0) {
         const std::string reason = result.summary["stop_reason"].get<std::string>();
         std::cerr << fmt::format("hfdem: {}: wrote the checkpoint {} and a partial report to {}; "
-                                 "continue with: hfdem run {} --out {} --resume\n",
+                                 "continue with: hfdem run {}{} --out {} --resume\n",
                                  reason, options.checkpoint_file.string(), out_dir, case_file,
-                                 out_dir);
+                                 set_arguments(sets), out_dir);
         return 128 + result.stop_signal;
     }
     if (!quiet)
@@ -81,8 +101,8 @@ int command_plot(const std::string& run_dir, bool quiet) {
     return 0;
 }
 
-int command_check(const std::string& case_file) {
-    const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
+int command_check(const std::string& case_file, const std::vector<std::string>& sets) {
+    const hfdem::CaseConfig config = hfdem::load_case_file(case_file, case_overrides(sets));
     hfdem::validate_case_with_specimen(config);
     std::cout << case_file << ": valid " << hfdem::scenario_name(config.scenario) << " case\n";
     return 0;
@@ -247,12 +267,19 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     std::string case_file, out_dir;
+    std::vector<std::string> sets; // --set KEY=VALUE
     int threads = 1;
     bool quiet = false, overwrite = false, resume = false, no_plots = false;
 
     auto* run = app.add_subcommand("run", "run the scenario of a case file");
     run->add_option("case", case_file, "case file (TOML)")->required();
     run->add_option("--out", out_dir, "output directory")->required();
+    run->add_option("--set", sets,
+                    "KEY=VALUE over the case file's value (repeatable; e.g. "
+                    "--set injection.pressurizing_rate_mpa_s=100); the run's case.toml holds "
+                    "the resolved case")
+        ->allow_extra_args(false)
+        ->take_all();
     run->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
     run->add_flag("--quiet", quiet, "no progress lines on stderr");
     auto* run_overwrite =
@@ -271,6 +298,9 @@ int main(int argc, char** argv) {
 
     auto* check = app.add_subcommand("check", "validate a case file, run nothing");
     check->add_option("case", case_file, "case file (TOML)")->required();
+    check->add_option("--set", sets, "KEY=VALUE over the case file's value (repeatable)")
+        ->allow_extra_args(false)
+        ->take_all();
 
     auto* pack = app.add_subcommand("pack", "make and save the specimen only");
     pack->add_option("case", case_file, "case file (TOML)")->required();
@@ -327,11 +357,12 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     try {
         if (run->parsed())
-            return command_run(case_file, out_dir, threads, quiet, overwrite, resume, !no_plots);
+            return command_run(case_file, sets, out_dir, threads, quiet, overwrite, resume,
+                               !no_plots);
         if (plot->parsed())
             return command_plot(out_dir, quiet);
         if (check->parsed())
-            return command_check(case_file);
+            return command_check(case_file, sets);
         if (pack->parsed())
             return command_pack(case_file, out_dir, overwrite);
         if (calibrate_permeability->parsed())

@@ -236,7 +236,7 @@ class Loader {
         config_.source_file = file_name;
     }
 
-    CaseConfig run(const std::string& text) {
+    CaseConfig run(const std::string& text, const std::vector<CaseOverride>& overrides) {
         toml::table root;
         try {
             root = toml::parse(text, file_);
@@ -250,6 +250,8 @@ class Loader {
             report(static_cast<int>(where.line), "", message.str());
             throw InputError(issues_);
         }
+        for (const CaseOverride& o : overrides)
+            apply_override(root, o);
 
         walk(root, "");
         check_values(/*conditional=*/false);
@@ -280,7 +282,42 @@ class Loader {
     std::set<std::string> valid_;          // given, applicable and valid
     std::set<std::string> not_applicable_; // conditional keys whose condition is false
 
+    std::set<std::string> overridden_; // keys set by --set
+
+    // `o.value` at `o.key` of `root`, the tables on its way made where missing.
+    void apply_override(toml::table& root, const CaseOverride& o) {
+        overridden_.insert(o.key);
+        toml::table parsed;
+        try {
+            parsed = toml::parse("value = " + o.value);
+        } catch (const toml::parse_error&) {
+            parsed.insert_or_assign("value", o.value); // not TOML: the text itself
+        }
+        toml::table* table = &root;
+        std::string_view rest = o.key;
+        for (auto dot = rest.find('.'); dot != std::string_view::npos; dot = rest.find('.')) {
+            const std::string part(rest.substr(0, dot));
+            rest.remove_prefix(dot + 1);
+            auto* node = table->get(part);
+            if (!node) {
+                table = table->insert_or_assign(part, toml::table{}).first->second.as_table();
+            } else if (auto* inner = node->as_table()) {
+                table = inner;
+            } else {
+                report(0, o.key, "cannot be set: " + part + " is a value, not a table");
+                return;
+            }
+        }
+        if (rest.empty()) {
+            report(0, o.key, "cannot be set: the key ends with a dot");
+            return;
+        }
+        table->insert_or_assign(std::string(rest), *parsed.get("value"));
+    }
+
     void report(int line, std::string key, std::string message) {
+        if (!overridden_.empty() && overridden_.count(key))
+            message += " (set by --set)";
         // No real key is that long; a garbage file's must not fill the terminal.
         if (key.size() > longest_key_shown) { // in place: GCC 12's LTO misfires
             key.resize(longest_key_shown);    // -Wstringop-overflow on a moved string
@@ -302,6 +339,8 @@ class Loader {
             int line = static_cast<int>(k.source().begin.line);
             if (line <= 0)
                 line = static_cast<int>(node.source().begin.line);
+            if (overridden_.count(path))
+                line = 0; // not in the file: its source is the override's own text
             const bool plain = !name.empty() && name.find('.') == std::string::npos; // "a.b" = 1
             if (plain && schema_.find_key(path)) {
                 given_[path] = &node;
@@ -597,12 +636,26 @@ void check_is_case_text(const std::string& text, const std::string& file_name) {
 
 } // namespace
 
-CaseConfig parse_case_text(const std::string& text, const std::string& file_name) {
-    check_is_case_text(text, file_name);
-    return Loader(file_name).run(text);
+CaseOverride parse_case_override(const std::string& assignment) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw InputError({InputIssue{"--set", 0, assignment,
+                                     "expected KEY=VALUE, e.g. fluid.viscosity_pa_s=0.1"}});
+    const auto trim = [](std::string text) {
+        const auto first = text.find_first_not_of(" \t");
+        const auto last = text.find_last_not_of(" \t");
+        return first == std::string::npos ? std::string{} : text.substr(first, last - first + 1);
+    };
+    return {trim(assignment.substr(0, eq)), trim(assignment.substr(eq + 1))};
 }
 
-CaseConfig load_case_file(const std::string& path) {
+CaseConfig parse_case_text(const std::string& text, const std::string& file_name,
+                           const std::vector<CaseOverride>& overrides) {
+    check_is_case_text(text, file_name);
+    return Loader(file_name).run(text, overrides);
+}
+
+CaseConfig load_case_file(const std::string& path, const std::vector<CaseOverride>& overrides) {
     const auto fail = [&](const std::string& message) {
         throw InputError({InputIssue{path, 0, "", message}});
     };
@@ -630,7 +683,7 @@ CaseConfig load_case_file(const std::string& path) {
     }
     if (in.bad())
         fail("cannot read the case file");
-    return parse_case_text(text, path);
+    return parse_case_text(text, path, overrides);
 }
 
 } // namespace hfdem

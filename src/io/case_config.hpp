@@ -159,13 +159,28 @@ struct CaseConfig {
 // it before parsing bounds what a wrong path costs in time and memory.
 inline constexpr std::size_t max_case_file_bytes = std::size_t{4} << 20; // 4 MiB
 
-// Loads and validates a case file. Throws InputError listing every problem of the
-// file (file, line, key, value, what was expected); unknown keys name the nearest
-// valid key.
-CaseConfig load_case_file(const std::string& path);
+// A key set over the file's value (`hfdem run CASE --set key=value`, the Python API's
+// overrides): `key` dotted as in docs/input-format.md, `value` a TOML value (1.5,
+// "text", true), or, when it does not read as one, a string (--set fluid.scheme=explicit).
+// The value is checked by the schema like one written in the file; its messages say
+// "(set by --set)".
+struct CaseOverride {
+    std::string key;
+    std::string value;
+};
+
+// "key=value" split at the first '='; InputError naming --set when there is no '=' or
+// no key.
+CaseOverride parse_case_override(const std::string& assignment);
+
+// Loads and validates a case file, with `overrides` applied over it. Throws InputError
+// listing every problem of the file (file, line, key, value, what was expected);
+// unknown keys name the nearest valid key.
+CaseConfig load_case_file(const std::string& path, const std::vector<CaseOverride>& overrides = {});
 // Same, from text; `file_name` is used in the messages. Text over max_case_file_bytes,
 // and text that is not UTF-8 TOML (a binary file, UTF-16) or that the TOML library
 // cannot read safely (screen_case_text) are refused before parsing.
-CaseConfig parse_case_text(const std::string& text, const std::string& file_name);
+CaseConfig parse_case_text(const std::string& text, const std::string& file_name,
+                           const std::vector<CaseOverride>& overrides = {});
 
 } // namespace hfdem

@@ -33,8 +33,11 @@ struct PackingParameters {
     double radius_min = 0.5e-3; // m
     double radius_max = 2.5e-3; // m
     std::uint64_t seed = 1;
-    // Two disks "touch" (and are bonded later) when their gap is below this, m.
-    double contact_tolerance = 1e-9;
+    // Two disks "touch" (and are bonded later) when their gap is below this, m. 1e-6 mm
+    // as the case loader reads it (the file's value / 1000: 2 ulps below the literal
+    // 1e-9, which no file value reaches), so that a run's resolved case.toml, which
+    // writes it as 1e-06 mm, loads back to the same case bit for bit.
+    double contact_tolerance = 1e-6 / 1000.0;
 };
 
 // Where a particle came from in the recipe of spec section 7.

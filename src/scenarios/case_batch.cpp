@@ -11,7 +11,9 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <signal.h>
 #include <sstream>
 #include <sys/types.h>
@@ -285,6 +287,10 @@ CaseRow read_case_row(const fs::path& case_dir, const std::string& name) {
         number<double>(s, "mean_crack_aperture_at_boundary_mm");
     row.wall_time_s = number<double>(s, "wall_time_s");
     row.stop_reason = s.value("stop_reason", std::string());
+    if (const auto it = s.find("inputs"); it != s.end() && it->is_object())
+        for (const auto& [key, value] : it->items())
+            row.inputs.emplace_back(key,
+                                    value.is_string() ? value.get<std::string>() : value.dump());
     return row;
 }
 
@@ -332,23 +338,68 @@ std::string comparison_markdown(const std::vector<CaseRow>& rows) {
     return out;
 }
 
+namespace {
+
+// The input keys whose values differ between the rows that have inputs (a key that
+// some of them lack counts as differing), in the order they first appear.
+std::vector<std::string> varied_inputs(const std::vector<CaseRow>& rows) {
+    std::vector<std::string> keys;
+    std::map<std::string, std::set<std::string>> values;
+    std::map<std::string, std::size_t> holders;
+    std::size_t with_inputs = 0;
+    for (const CaseRow& r : rows) {
+        if (r.inputs.empty())
+            continue;
+        ++with_inputs;
+        for (const auto& [key, value] : r.inputs) {
+            if (!values.count(key))
+                keys.push_back(key);
+            values[key].insert(value);
+            ++holders[key];
+        }
+    }
+    std::vector<std::string> varied;
+    for (const std::string& key : keys)
+        if (values[key].size() > 1 || holders[key] < with_inputs)
+            varied.push_back(key);
+    return varied;
+}
+
+std::string input_value(const CaseRow& row, const std::string& key) {
+    for (const auto& [k, v] : row.inputs)
+        if (k == key)
+            return v;
+    return {};
+}
+
+} // namespace
+
 std::string comparison_csv(const std::vector<CaseRow>& rows) {
-    std::string out = "case,status,particles,initiation_pressure_mpa,breakdown_pressure_mpa,"
-                      "breakdown_confirmed,cracks_tensile,cracks_shear,tensile_percent,"
-                      "total_crack_length_mm,fracture_azimuth_deg,"
-                      "fluid_at_boundary_time_since_injection_s,"
-                      "mean_crack_aperture_at_boundary_mm,wall_time_s,stop_reason,failure\n";
-    for (const CaseRow& r : rows)
-        out +=
-            fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(r.name),
-                        case_status_name(r.status), csv_value(r.particles),
-                        csv_value(r.initiation_pressure_mpa), csv_value(r.breakdown_pressure_mpa),
-                        csv_value(r.breakdown_confirmed), csv_value(r.cracks_tensile),
-                        csv_value(r.cracks_shear), csv_value(r.tensile_percent),
-                        csv_value(r.total_crack_length_mm), csv_value(r.fracture_azimuth_deg),
-                        csv_value(r.fluid_at_boundary_time_since_injection_s),
-                        csv_value(r.mean_crack_aperture_at_boundary_mm), csv_value(r.wall_time_s),
-                        csv_text(r.stop_reason), csv_text(r.failure));
+    // The inputs that differ between the cases first, after the name (none when the
+    // summaries hold no inputs or all agree).
+    const std::vector<std::string> varied = varied_inputs(rows);
+    std::string out = "case,";
+    for (const std::string& key : varied)
+        out += csv_text(key) + ",";
+    out += "status,particles,initiation_pressure_mpa,breakdown_pressure_mpa,"
+           "breakdown_confirmed,cracks_tensile,cracks_shear,tensile_percent,"
+           "total_crack_length_mm,fracture_azimuth_deg,"
+           "fluid_at_boundary_time_since_injection_s,"
+           "mean_crack_aperture_at_boundary_mm,wall_time_s,stop_reason,failure\n";
+    for (const CaseRow& r : rows) {
+        out += csv_text(r.name) + ",";
+        for (const std::string& key : varied)
+            out += csv_text(input_value(r, key)) + ",";
+        out += fmt::format(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", case_status_name(r.status),
+            csv_value(r.particles), csv_value(r.initiation_pressure_mpa),
+            csv_value(r.breakdown_pressure_mpa), csv_value(r.breakdown_confirmed),
+            csv_value(r.cracks_tensile), csv_value(r.cracks_shear), csv_value(r.tensile_percent),
+            csv_value(r.total_crack_length_mm), csv_value(r.fracture_azimuth_deg),
+            csv_value(r.fluid_at_boundary_time_since_injection_s),
+            csv_value(r.mean_crack_aperture_at_boundary_mm), csv_value(r.wall_time_s),
+            csv_text(r.stop_reason), csv_text(r.failure));
+    }
     return out;
 }
 

@@ -73,6 +73,8 @@ struct CaseRow {
     std::optional<double> mean_crack_aperture_at_boundary_mm;
     std::optional<double> wall_time_s;
     std::string stop_reason;
+    // The summary's "inputs" (io/case_values.hpp), each value as text, in schema order.
+    std::vector<std::pair<std::string, std::string>> inputs;
 };
 
 // True when `case_dir` holds a summary.json that parses, carries a stop_reason and is

@@ -181,7 +181,7 @@ TEST(CaseConfig, DefaultsApplyToKeysLeftOut) {
     EXPECT_EQ(c.title, "");
     EXPECT_EQ(c.packing.shape.borehole_diameter, 0.0);
     EXPECT_EQ(c.packing.seed, 1u);
-    EXPECT_EQ(c.packing.contact_tolerance, 1e-9);
+    EXPECT_EQ(c.packing.contact_tolerance, 1e-6 / 1000.0); // 1e-6 mm as a file gives it
     EXPECT_EQ(c.rock.density, 2620.0);
     EXPECT_EQ(c.rock.young_modulus, 66e9);
     EXPECT_EQ(c.rock.stiffness_ratio, d.rock.stiffness_ratio);

@@ -7,6 +7,7 @@
 #include "../support/scratch_directory.hpp"
 #include "../support/tiny_cases.hpp"
 #include "io/case_config.hpp"
+#include "io/checkpoint.hpp"
 #include "scenarios/case_batch.hpp"
 
 #include <filesystem>
@@ -180,10 +181,25 @@ TEST(CaseBatchCli, TwoTinyCasesRunTwoAtATimeThenAreSkipped) {
         const auto summary = nlohmann::json::parse(read(out / name / "summary.json"));
         EXPECT_EQ(summary["threads"], 1);
     }
+    // The one input that differs between the two cases (the seed) is a column.
     const auto csv = lines(read(out / "comparison.csv"));
     ASSERT_EQ(csv.size(), 3u) << read(out / "comparison.csv");
-    EXPECT_EQ(csv[1].rfind("tiny-1,finished,", 0), 0u) << csv[1];
-    EXPECT_EQ(csv[2].rfind("tiny-2,finished,", 0), 0u) << csv[2];
+    EXPECT_EQ(csv[0].rfind("case,specimen.seed,status,", 0), 0u) << csv[0];
+    EXPECT_EQ(csv[1].rfind("tiny-1,1,finished,", 0), 0u) << csv[1];
+    EXPECT_EQ(csv[2].rfind("tiny-2,2,finished,", 0), 0u) << csv[2];
+    // Each run keeps its resolved case, which loads back to the case it ran.
+    for (const char* name : {"tiny-1", "tiny-2"}) {
+        const hfdem::CaseConfig original =
+            hfdem::load_case_file((dir / "cases" / (std::string(name) + ".toml")).string());
+        const hfdem::CaseConfig resolved =
+            hfdem::load_case_file((out / name / "case.toml").string());
+        EXPECT_EQ(hfdem::case_fingerprint(resolved), hfdem::case_fingerprint(original)) << name;
+        const auto summary = nlohmann::json::parse(read(out / name / "summary.json"));
+        EXPECT_EQ(summary["inputs"]["specimen.seed"], name[5] - '0') << name;
+        EXPECT_EQ(summary["inputs"]["rock.young_modulus_gpa"].get<double>(),
+                  original.rock.young_modulus / 1e9)
+            << name;
+    }
     const std::string md = read(out / "comparison.md");
     EXPECT_NE(md.find("| tiny-1 | finished |"), std::string::npos) << md;
     EXPECT_NE(md.find("| tiny-2 | finished |"), std::string::npos) << md;

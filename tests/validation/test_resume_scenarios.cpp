@@ -283,19 +283,24 @@ nlohmann::ordered_json untimed_summary(const fs::path& dir) {
     auto summary = nlohmann::ordered_json::parse(read(dir / "summary.json"));
     for (const char* key : {"wall_time_s", "particle_steps_per_s", "case_file"})
         summary.erase(key);
+    // The checkpoint intervals may differ between a run and its resume (not a result).
+    if (summary.contains("inputs"))
+        for (const char* key : {"checkpoint.interval_wall_s", "checkpoint.interval_steps"})
+            summary["inputs"].erase(key);
     return summary;
 }
 
 // The result files of a run directory, relative, sorted: all but summary.json (compared
-// as JSON), the checkpoint, a batch's run.log and batch.json and the figures.
+// as JSON), the resolved case.toml (compared by its fingerprint), the checkpoint, a
+// batch's run.log and batch.json and the figures.
 std::vector<std::string> result_files(const fs::path& dir) {
     std::vector<std::string> files;
     for (const auto& entry : fs::recursive_directory_iterator(dir)) {
         if (!entry.is_regular_file())
             continue;
         const std::string name = fs::relative(entry.path(), dir).generic_string();
-        if (name == "summary.json" || name == checkpoint_file_name || name == "run.log" ||
-            name == "batch.json" || name.starts_with("figures/"))
+        if (name == "summary.json" || name == "case.toml" || name == checkpoint_file_name ||
+            name == "run.log" || name == "batch.json" || name.starts_with("figures/"))
             continue;
         files.push_back(name);
     }
@@ -337,6 +342,8 @@ void expect_same_results(const fs::path& resumed, const fs::path& reference,
         const std::string a = read(resumed / name), b = read(reference / name);
         EXPECT_TRUE(a == b) << what << ": " << name << " differs, " << first_difference(a, b);
     }
+    EXPECT_EQ(case_fingerprint(load_case_file((resumed / "case.toml").string())), fingerprint)
+        << what << ": the resolved case.toml is another case";
     const auto a = untimed_summary(resumed), b = untimed_summary(reference);
     for (const auto& [key, value] : b.items())
         EXPECT_EQ(a.contains(key) ? a[key].dump() : "<none>", value.dump())
