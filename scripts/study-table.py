@@ -10,7 +10,8 @@ source's measurement point (the fluid at the boundary; at the run's end where th
 never got there, marked), the saturated area at initiation, the time from initiation
 to the fluid at the boundary, the mean crack aperture then, the steps, the wall time
 and why the run stopped. With --copy, each run's summary.json and cracks.csv (and
-timeseries.csv when under 1 MB) go to RESULTS_DIR/<run name>/.
+timeseries.csv when under 1 MB) go to RESULTS_DIR/<run name>/ (with --case-file-dir,
+the summary names the case file where the repository keeps it).
 """
 
 import argparse
@@ -96,6 +97,10 @@ def main():
     parser.add_argument("out", type=pathlib.Path)
     parser.add_argument("runs", type=pathlib.Path, nargs="+")
     parser.add_argument("--copy", type=pathlib.Path)
+    parser.add_argument("--case-file-dir", default=None,
+                        help="with --copy: the copied summary's case_file becomes "
+                             "CASE_FILE_DIR/<the file's name> (where the case lives in the "
+                             "repository, not where the run read it)")
     args = parser.parse_args()
     rows = []
     for run in args.runs:
@@ -106,10 +111,14 @@ def main():
         if args.copy:
             target = args.copy / run.name
             target.mkdir(parents=True, exist_ok=True)
-            for name in ("summary.json", "cracks.csv", "timeseries.csv"):
+            for name in ("cracks.csv", "timeseries.csv"):
                 source = run / name
                 if source.exists() and (name != "timeseries.csv" or source.stat().st_size < 1 << 20):
                     shutil.copyfile(source, target / name)
+            summary = json.loads((run / "summary.json").read_text(), object_pairs_hook=dict)
+            if args.case_file_dir is not None and "case_file" in summary:
+                summary["case_file"] = f"{args.case_file_dir}/{pathlib.Path(summary['case_file']).name}"
+            (target / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     args.out.mkdir(parents=True, exist_ok=True)
     with open(args.out / "table.csv", "w", newline="") as f:
         writer = csv.writer(f)
