@@ -12,6 +12,7 @@
 #include "packing/packing.hpp"
 #include "scenarios/case_batch.hpp"
 #include "scenarios/permeability_calibration.hpp"
+#include "scenarios/run_case.hpp"
 #include "scenarios/run_scenario.hpp"
 
 #include <CLI/CLI.hpp>
@@ -65,27 +66,21 @@ int command_run(const std::string& case_file, const std::vector<std::string>& se
                 const std::string& out_dir, int threads, bool quiet, bool overwrite, bool resume,
                 bool plots) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file, case_overrides(sets));
-    hfdem::validate_case_with_specimen(config); // before anything is written
-    hfdem::prepare_output_directory(out_dir, resume      ? hfdem::OutputMode::resume
-                                             : overwrite ? hfdem::OutputMode::overwrite
-                                                         : hfdem::OutputMode::fresh);
-    hfdem::install_stop_signal_handlers();
-    hfdem::RunOptions options;
-    options.threads = threads;
-    options.quiet = quiet;
-    options.checkpoint_file = std::filesystem::path(out_dir) / hfdem::checkpoint_file_name;
-    options.resume = resume;
-    options.stop_signal = hfdem::requested_stop_signal;
-    options.output_dir = out_dir;
-    hfdem::ScenarioResult result = hfdem::run_scenario(config, options);
-    result.summary["case_file"] = case_file;
-    hfdem::write_scenario_result(out_dir, result);
+    hfdem::CaseRunRequest request;
+    request.out_dir = out_dir;
+    request.threads = threads;
+    request.quiet = quiet;
+    request.mode = resume      ? hfdem::OutputMode::resume
+                   : overwrite ? hfdem::OutputMode::overwrite
+                               : hfdem::OutputMode::fresh;
+    request.case_label = case_file;
+    const hfdem::ScenarioResult result = hfdem::run_case_into_directory(config, request);
     if (result.stop_signal != 0) {
         const std::string reason = result.summary["stop_reason"].get<std::string>();
         std::cerr << fmt::format("hfdem: {}: wrote the checkpoint {} and a partial report to {}; "
                                  "continue with: hfdem run {}{} --out {} --resume\n",
-                                 reason, options.checkpoint_file.string(), out_dir, case_file,
-                                 set_arguments(sets), out_dir);
+                                 reason, (request.out_dir / hfdem::checkpoint_file_name).string(),
+                                 out_dir, case_file, set_arguments(sets), out_dir);
         return 128 + result.stop_signal;
     }
     if (!quiet)

@@ -33,6 +33,24 @@ void install_stop_signal_handlers() {
     sigaction(SIGTERM, &action, nullptr);
 }
 
+struct StopSignalScope::Saved {
+    struct sigaction interrupt {};
+    struct sigaction terminate {};
+};
+
+StopSignalScope::StopSignalScope() : saved_(new Saved) {
+    sigaction(SIGINT, nullptr, &saved_->interrupt);
+    sigaction(SIGTERM, nullptr, &saved_->terminate);
+    clear_stop_request();
+    install_stop_signal_handlers();
+}
+
+StopSignalScope::~StopSignalScope() {
+    sigaction(SIGINT, &saved_->interrupt, nullptr);
+    sigaction(SIGTERM, &saved_->terminate, nullptr);
+    delete saved_;
+}
+
 int requested_stop_signal() {
     return stop_request.load();
 }

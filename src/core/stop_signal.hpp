@@ -8,6 +8,21 @@ namespace hfdem {
 // A second signal ends the process at once (_exit(128 + signal)).
 void install_stop_signal_handlers();
 
+// The handlers for the life of the object, the stop request cleared, and on
+// destruction the handlers that were there before (a host program's own, such as the
+// Python interpreter's SIGINT handler, when hfdem runs inside it).
+class StopSignalScope {
+  public:
+    StopSignalScope();
+    ~StopSignalScope();
+    StopSignalScope(const StopSignalScope&) = delete;
+    StopSignalScope& operator=(const StopSignalScope&) = delete;
+
+  private:
+    struct Saved;
+    Saved* saved_;
+};
+
 // 0, or the number of the first SIGINT / SIGTERM received since the handlers were
 // installed (or the flag was cleared).
 int requested_stop_signal();
