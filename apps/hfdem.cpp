@@ -11,6 +11,7 @@
 #include "io/table_writers.hpp"
 #include "packing/packing.hpp"
 #include "scenarios/case_batch.hpp"
+#include "scenarios/case_sweep.hpp"
 #include "scenarios/permeability_calibration.hpp"
 #include "scenarios/run_case.hpp"
 #include "scenarios/run_scenario.hpp"
@@ -211,47 +212,83 @@ struct CasesArguments {
     bool quiet = false;
 };
 
-int command_cases(const CasesArguments& a) {
-    const std::filesystem::path out = a.out_dir;
-    std::vector<std::string> names;
-    int exit_code = 0;
-    if (a.table_only) {
-        std::vector<hfdem::BatchCase> found;
-        for (const std::string& name : hfdem::cases_in_output(out))
-            found.push_back({name, {}});
-        if (found.empty())
-            throw hfdem::BatchError(out.string() + " holds no case results to tabulate");
-        for (const hfdem::BatchCase& c :
-             hfdem::select_cases(found, hfdem::split_case_names(a.only)))
-            names.push_back(c.name);
-    } else {
-        const std::vector<hfdem::BatchCase> cases =
-            hfdem::select_cases(hfdem::list_cases(a.cases_dir), hfdem::split_case_names(a.only));
-        hfdem::install_stop_signal_handlers();
-        hfdem::BatchOptions options;
-        options.program = std::filesystem::read_symlink("/proc/self/exe");
-        options.out_dir = out;
-        options.jobs = a.jobs;
-        options.threads = a.threads > 0 ? a.threads
-                          : a.jobs > 1
-                              ? 1
-                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-        options.quiet = a.quiet;
-        options.stop_signal = hfdem::requested_stop_signal;
-        const hfdem::BatchOutcome outcome = hfdem::run_case_batch(cases, options);
-        for (const hfdem::BatchCase& c : cases)
-            names.push_back(c.name);
-        if (outcome.stop_signal != 0)
-            exit_code = 128 + outcome.stop_signal;
-        else if (outcome.failed > 0)
-            exit_code = exit_run_error;
-    }
+// OUT/comparison.md and comparison.csv over `names`, the table on stdout.
+void write_table(const std::filesystem::path& out, const std::vector<std::string>& names,
+                 bool quiet) {
     hfdem::write_comparison(out, names);
-    if (!a.quiet)
+    if (!quiet)
         std::cerr << "wrote " << (out / "comparison.md").string() << " and comparison.csv\n";
     std::ifstream table(out / "comparison.md");
     std::cout << table.rdbuf();
-    return exit_code;
+}
+
+// Runs the cases not yet finished as a batch into `out` and writes its comparison table
+// over `names` (hfdem cases, hfdem sweep); the exit code.
+int run_batch_with_table(const std::vector<hfdem::BatchCase>& cases,
+                         const std::filesystem::path& out, int jobs, int threads, bool quiet) {
+    hfdem::install_stop_signal_handlers();
+    hfdem::BatchOptions options;
+    options.program = std::filesystem::read_symlink("/proc/self/exe");
+    options.out_dir = out;
+    options.jobs = jobs;
+    options.threads = threads > 0 ? threads
+                      : jobs > 1
+                          ? 1
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    options.quiet = quiet;
+    options.stop_signal = hfdem::requested_stop_signal;
+    const hfdem::BatchOutcome outcome = hfdem::run_case_batch(cases, options);
+    std::vector<std::string> names;
+    for (const hfdem::BatchCase& c : cases)
+        names.push_back(c.name);
+    write_table(out, names, quiet);
+    if (outcome.stop_signal != 0)
+        return 128 + outcome.stop_signal;
+    return outcome.failed > 0 ? exit_run_error : 0;
+}
+
+int command_cases(const CasesArguments& a) {
+    const std::filesystem::path out = a.out_dir;
+    if (!a.table_only)
+        return run_batch_with_table(
+            hfdem::select_cases(hfdem::list_cases(a.cases_dir), hfdem::split_case_names(a.only)),
+            out, a.jobs, a.threads, a.quiet);
+    std::vector<hfdem::BatchCase> found;
+    for (const std::string& name : hfdem::cases_in_output(out))
+        found.push_back({name, {}});
+    if (found.empty())
+        throw hfdem::BatchError(out.string() + " holds no case results to tabulate");
+    std::vector<std::string> names;
+    for (const hfdem::BatchCase& c : hfdem::select_cases(found, hfdem::split_case_names(a.only)))
+        names.push_back(c.name);
+    write_table(out, names, a.quiet);
+    return 0;
+}
+
+struct SweepArguments {
+    std::string case_file;
+    std::vector<std::string> vary; // KEY=V1,V2,...
+    bool one_at_a_time = false;
+    std::string out_dir;
+    int jobs = 1;
+    int threads = 0;
+    bool quiet = false;
+};
+
+int command_sweep(const SweepArguments& a) {
+    std::vector<hfdem::SweepFactor> factors;
+    for (const std::string& v : a.vary)
+        factors.push_back(hfdem::parse_sweep_factor(v));
+    const std::filesystem::path base = a.case_file;
+    const auto cases = hfdem::sweep_cases(base.stem().string(), factors,
+                                          a.one_at_a_time ? hfdem::SweepDesign::one_at_a_time
+                                                          : hfdem::SweepDesign::factorial);
+    const std::filesystem::path out = a.out_dir;
+    const auto batch = hfdem::write_sweep_cases(base, cases, out / "cases");
+    if (!a.quiet)
+        std::cerr << fmt::format("hfdem sweep: {} cases in {}\n", batch.size(),
+                                 (out / "cases").string());
+    return run_batch_with_table(batch, out, a.jobs, a.threads, a.quiet);
 }
 
 } // namespace
@@ -349,6 +386,29 @@ int main(int argc, char** argv) {
                     "run nothing: rebuild the table from the runs in --out");
     cases->add_flag("--quiet", cases_args.quiet, "no progress lines on stderr (passed on)");
 
+    SweepArguments sweep_args;
+    auto* sweep = app.add_subcommand(
+        "sweep", "run a parameter study of one case: every combination of the --vary values (or "
+                 "one factor at a time) as a batch into OUT/<case>/, its case files in OUT/cases, "
+                 "tabulated in OUT/comparison.md and comparison.csv");
+    sweep->add_option("case", sweep_args.case_file, "the base case file (TOML)")->required();
+    sweep
+        ->add_option("--vary", sweep_args.vary,
+                     "KEY=V1,V2,... a key and its values (repeatable), e.g. "
+                     "--vary fluid.viscosity_pa_s=1e-4,0.1")
+        ->required()
+        ->allow_extra_args(false)
+        ->take_all();
+    sweep->add_flag("--one-at-a-time", sweep_args.one_at_a_time,
+                    "the base case and each value of each key alone, instead of every combination");
+    sweep->add_option("--out", sweep_args.out_dir, "output directory of the study")->required();
+    sweep->add_option("--jobs", sweep_args.jobs, "cases run at a time")->check(CLI::Range(1, 1024));
+    sweep
+        ->add_option("--threads", sweep_args.threads,
+                     "OpenMP threads of each case (default: 1 when --jobs > 1, else all)")
+        ->check(CLI::Range(1, 1024));
+    sweep->add_flag("--quiet", sweep_args.quiet, "no progress lines on stderr (passed on)");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (run->parsed())
@@ -365,8 +425,10 @@ int main(int argc, char** argv) {
                                                   overwrite);
         if (cases->parsed())
             return command_cases(cases_args);
+        if (sweep->parsed())
+            return command_sweep(sweep_args);
     } catch (const hfdem::BatchError& e) {
-        std::cerr << "hfdem: cases: " << e.what() << "\n";
+        std::cerr << "hfdem: " << (sweep->parsed() ? "sweep" : "cases") << ": " << e.what() << "\n";
         return exit_input_error;
     } catch (const hfdem::InputError& e) {
         std::cerr << e.what();

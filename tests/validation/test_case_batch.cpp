@@ -240,6 +240,59 @@ TEST(CaseBatchCli, TwoTinyCasesRunTwoAtATimeThenAreSkipped) {
     EXPECT_TRUE(hfdem::case_finished(out / "tiny-2"));
 }
 
+// hfdem sweep: the factorial of two keys' values as four resolved cases, run as a batch;
+// the comparison's first columns are the two keys, and each case holds its values.
+// One factor at a time: the base case and one case per value. A second call skips all.
+TEST(CaseSweepCli, FactorialAndOneAtATimeStudiesOfATinyCase) {
+    const fs::path dir = hfdem::test::scratch_directory("case-sweep", "run");
+    write(dir / "tiny.toml", tiny_hydrofrac(1));
+    const std::string base = "sweep " + (dir / "tiny.toml").string() + " --jobs 2 --quiet";
+    const fs::path out = dir / "factorial";
+    const std::string args = base + " --out " + out.string() +
+                             " --vary fluid.viscosity_pa_s=1e-4,0.01"
+                             " --vary injection.pressurizing_rate_mpa_s=20000,40000";
+    const Outcome o = run_hfdem(args);
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    const auto csv = lines(read(out / "comparison.csv"));
+    ASSERT_EQ(csv.size(), 5u) << read(out / "comparison.csv");
+    EXPECT_EQ(
+        csv[0].rfind("case,fluid.viscosity_pa_s,injection.pressurizing_rate_mpa_s,status,", 0), 0u)
+        << csv[0];
+    const std::vector<std::string> expected = {
+        "tiny-viscosity_pa_s=1e-4-pressurizing_rate_mpa_s=20000,0.0001,20000.0,finished,",
+        "tiny-viscosity_pa_s=1e-4-pressurizing_rate_mpa_s=40000,0.0001,40000.0,finished,",
+        "tiny-viscosity_pa_s=0.01-pressurizing_rate_mpa_s=20000,0.01,20000.0,finished,",
+        "tiny-viscosity_pa_s=0.01-pressurizing_rate_mpa_s=40000,0.01,40000.0,finished,"};
+    for (std::size_t k = 0; k < expected.size(); ++k)
+        EXPECT_EQ(csv[k + 1].rfind(expected[k], 0), 0u) << csv[k + 1];
+    // The case files are resolved cases of the base with the two keys set.
+    const hfdem::CaseConfig c = hfdem::load_case_file(
+        (out / "cases" / "tiny-viscosity_pa_s=0.01-pressurizing_rate_mpa_s=40000.toml").string());
+    EXPECT_EQ(c.fluid.fluid.viscosity, 0.01);
+    EXPECT_EQ(c.injection.pressurizing_rate, 40000e6);
+    const Outcome again = run_hfdem(args);
+    ASSERT_EQ(again.exit_code, 0) << again.output;
+    EXPECT_EQ(lines(read(out / "comparison.csv")), csv);
+
+    const fs::path one = dir / "one-at-a-time";
+    const Outcome o2 = run_hfdem(base + " --out " + one.string() +
+                                 " --one-at-a-time --vary fluid.viscosity_pa_s=0.01"
+                                 " --vary injection.pressurizing_rate_mpa_s=40000");
+    ASSERT_EQ(o2.exit_code, 0) << o2.output;
+    const auto csv2 = lines(read(one / "comparison.csv"));
+    ASSERT_EQ(csv2.size(), 4u) << read(one / "comparison.csv");
+    EXPECT_EQ(csv2[1].rfind("tiny,0.0001,20000.0,finished,", 0), 0u) << csv2[1];
+    EXPECT_EQ(csv2[2].rfind("tiny-viscosity_pa_s=0.01,0.01,20000.0,finished,", 0), 0u) << csv2[2];
+    EXPECT_EQ(csv2[3].rfind("tiny-pressurizing_rate_mpa_s=40000,0.0001,40000.0,finished,", 0), 0u)
+        << csv2[3];
+    // A value the schema refuses stops the study before anything runs, naming the key.
+    const Outcome bad =
+        run_hfdem(base + " --out " + (dir / "bad").string() + " --vary fluid.viscosity_pa_s=-1");
+    EXPECT_EQ(bad.exit_code, 2) << bad.output;
+    EXPECT_NE(bad.output.find("fluid.viscosity_pa_s"), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "bad" / "cases"));
+}
+
 TEST(CaseBatchCli, AFailedCaseIsInTheTableWithItsFailure) {
     const fs::path dir = hfdem::test::scratch_directory("case-batch", "failed");
     // Valid TOML, but no hydrofrac case: `hfdem run` refuses it with exit code 2.
