@@ -63,31 +63,25 @@ class CheckpointError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// The scenario's section decoded by `read` (a function of BinaryReader& and the
-// section's version), after checking that the section is the scenario's (`name`) in
-// one of the recorder's versions `oldest` to `version` (an older checkpoint lacks the
-// fields added since); a section that is not, that `read` finds malformed or that has
-// bytes left over is refused with a CheckpointError naming `file_name`.
+// The scenario's section decoded by `read` (a function of BinaryReader&), after checking
+// that the section is the scenario's (`name`) in the recorder's `version`; a section
+// that is not, that `read` finds malformed or that has bytes left over is refused with
+// a CheckpointError naming `file_name`.
 template <class Read>
 auto decode_scenario_section(const ScenarioSection& section, std::string_view name,
-                             std::uint32_t oldest, std::uint32_t version,
-                             const std::string& file_name, Read read) {
+                             std::uint32_t version, const std::string& file_name, Read read) {
     const auto refuse = [&](const std::string& reason) {
         return CheckpointError(fmt::format("checkpoint {} refused: {}", file_name, reason));
     };
     if (section.name != name)
         throw refuse(fmt::format("it holds the state of a {} run, not of a {} run",
                                  section.name.empty() ? "different" : section.name, name));
-    if (section.version < oldest || section.version > version)
-        throw refuse(oldest == version
-                         ? fmt::format("its {} section is version {}, this hfdem reads version {}",
-                                       name, section.version, version)
-                         : fmt::format("its {} section is version {}, this hfdem reads versions "
-                                       "{} to {}",
-                                       name, section.version, oldest, version));
+    if (section.version != version)
+        throw refuse(fmt::format("its {} section is version {}, this hfdem reads version {}", name,
+                                 section.version, version));
     try {
         BinaryReader r(section.bytes);
-        auto value = read(r, section.version);
+        auto value = read(r);
         if (r.remaining() != 0)
             throw MalformedData{
                 fmt::format("{} bytes of the {} section are left over", r.remaining(), name)};
@@ -95,14 +89,6 @@ auto decode_scenario_section(const ScenarioSection& section, std::string_view na
     } catch (const MalformedData& m) {
         throw refuse(fmt::format("malformed {} section: {}", name, m.what));
     }
-}
-
-// Likewise for a recorder that reads only its current `version`.
-template <class Read>
-auto decode_scenario_section(const ScenarioSection& section, std::string_view name,
-                             std::uint32_t version, const std::string& file_name, Read read) {
-    return decode_scenario_section(section, name, version, version, file_name,
-                                   [&](BinaryReader& r, std::uint32_t) { return read(r); });
 }
 
 // FNV-1a 64-bit hash (offset basis 14695981039346656037, prime 1099511628211).

@@ -115,8 +115,7 @@ void put(BinaryWriter& w, const HydrofracRecorder& h, std::int64_t current_step)
     w.list(h.snapshots, [&](const SnapshotEntry& e) { put(w, e); });
 }
 
-HydrofracRecorder get_recorder(BinaryReader& r, std::uint32_t version,
-                               const SimulationState& current) {
+HydrofracRecorder get_recorder(BinaryReader& r, const SimulationState& current) {
     HydrofracRecorder h;
     h.phase = r.enumeration<HydrofracPhase>(3, "hydrofrac phase");
     h.porosity = r.f64();
@@ -137,7 +136,7 @@ HydrofracRecorder get_recorder(BinaryReader& r, std::uint32_t version,
     h.first_crack.catalogue_start = static_cast<std::size_t>(r.u64());
     h.first_crack.index = get_optional_index(r);
     h.initiation_saturated_area = r.f64();
-    if (version >= 2 && r.boolean())
+    if (r.boolean())
         h.initiation_opening = get_crack_opening(r);
     for (double* v : {&h.edge.width, &h.edge.height, &h.edge.distance})
         *v = r.f64();
@@ -150,12 +149,10 @@ HydrofracRecorder get_recorder(BinaryReader& r, std::uint32_t version,
     h.fluid_front.time = r.f64();
     h.fluid_front.borehole_pressure = r.f64();
     h.boundary_opening = get_crack_opening(r);
-    if (version >= 2) {
-        const bool known = r.boolean();
-        const double area = r.f64();
-        if (known)
-            h.boundary_saturated_area = area;
-    }
+    const bool area_known = r.boolean();
+    const double area = r.f64();
+    if (area_known)
+        h.boundary_saturated_area = area;
     h.stop_reason = r.text("stop-reason length");
     h.interval_state = get_state(r, current);
     const bool peak_state_is_interval = r.boolean() ? true : false;
@@ -195,13 +192,12 @@ ScenarioSection hydrofrac_section(const HydrofracRecorder& recorder, std::int64_
 
 HydrofracRecorder read_hydrofrac_section(const Checkpoint& checkpoint,
                                          const std::string& file_name) {
-    return decode_scenario_section(
-        checkpoint.scenario, hydrofrac_section_name, hydrofrac_section_oldest_version,
-        hydrofrac_section_version, file_name, [&](BinaryReader& r, std::uint32_t version) {
-            HydrofracRecorder h = get_recorder(r, version, checkpoint.simulation);
-            check(h, checkpoint.simulation);
-            return h;
-        });
+    return decode_scenario_section(checkpoint.scenario, hydrofrac_section_name,
+                                   hydrofrac_section_version, file_name, [&](BinaryReader& r) {
+                                       HydrofracRecorder h = get_recorder(r, checkpoint.simulation);
+                                       check(h, checkpoint.simulation);
+                                       return h;
+                                   });
 }
 
 } // namespace hfdem

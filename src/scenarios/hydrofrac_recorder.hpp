@@ -62,14 +62,13 @@ struct HydrofracRecorder {
     CrackCounts counts;
     FirstCrack first_crack;
     double initiation_saturated_area = 0.0; // m^2, once first_crack has fired
-    // The geometric opening of the cracks just after the first one (unknown in a run
-    // resumed from a version-1 checkpoint taken after initiation).
+    // The geometric opening of the cracks just after the first one (once first_crack
+    // has fired).
     std::optional<CrackOpening> initiation_opening;
     CrackNearEdge edge;
     FluidAtBoundary fluid_front;
-    CrackOpening boundary_opening; // once fluid_front has fired
-    // m^2, once fluid_front has fired (unknown as above)
-    std::optional<double> boundary_saturated_area;
+    CrackOpening boundary_opening;                 // once fluid_front has fired
+    std::optional<double> boundary_saturated_area; // m^2, once fluid_front has fired
     // A stop criterion met during the interval: the run stops at the interval's end.
     std::string stop_reason;
 
@@ -83,9 +82,7 @@ struct HydrofracRecorder {
 };
 
 inline constexpr std::string_view hydrofrac_section_name = "hydrofrac";
-// Version 2 added initiation_opening and boundary_saturated_area; version 1 is read.
 inline constexpr std::uint32_t hydrofrac_section_version = 2;
-inline constexpr std::uint32_t hydrofrac_section_oldest_version = 1;
 
 // The section of a checkpoint taken at the engine's step `current_step`: a saved state
 // of that step (the interval's start, at the end of an interval) is the checkpoint's own

@@ -34,8 +34,7 @@ struct RunEnd {
 // The fracture at a moment of the injection (a milestone of the report: initiation,
 // breakdown, the fluid at the boundary, the end), the part measured on the state then;
 // the crack counts, energies and length come from the catalogue's cracks of the steps
-// before `step`. nullopt: not known (no broken pair; a run resumed from a checkpoint
-// older than the quantity).
+// before `step`. nullopt: not known (the aperture with no broken pair).
 struct FractureMoment {
     std::int64_t step = 0; // engine steps done
     double time = 0.0;     // s, the run's clock
