@@ -13,6 +13,7 @@ option(HFDEM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(HFDEM_BUILD_TESTS "Build the test suite" ON)
 option(HFDEM_BUILD_BENCH "Build the benchmarks" ON)
 option(HFDEM_BUILD_FUZZ "Build the libFuzzer target of the case loader (clang only)" OFF)
+option(HFDEM_BUILD_PYTHON "Build the Python module hfdem (pybind11), when pybind11 is found" ON)
 
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -71,6 +72,39 @@ target_link_libraries(hfdem PRIVATE hfdem_lib CLI11::CLI11)
 configure_file(python/hfdem_plot.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/hfdem_plot.py COPYONLY)
 set_source_files_properties(src/io/plot_runner.cpp PROPERTIES COMPILE_DEFINITIONS
   HFDEM_PLOT_SCRIPT_SOURCE="${CMAKE_SOURCE_DIR}/python/hfdem_plot.py")
+
+# The Python module (python/README.md): the library again as position-independent code
+# (the program's own copy stays as it is), wrapped by python/hfdem_module.cpp, into
+# build/python/hfdem/ next to the package's Python files. Debian's interpreter
+# (/usr/bin/python3, whose numpy the package uses) unless Python_EXECUTABLE is given.
+if(HFDEM_BUILD_PYTHON AND NOT HFDEM_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND AND Python_FOUND)
+    add_library(hfdem_lib_pic STATIC ${HFDEM_SOURCES})
+    set_target_properties(hfdem_lib_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_include_directories(hfdem_lib_pic PUBLIC ${CMAKE_SOURCE_DIR}/src
+                                                    ${CMAKE_BINARY_DIR}/generated)
+    target_link_libraries(hfdem_lib_pic PUBLIC tomlplusplus::tomlplusplus fmt::fmt Eigen3::Eigen
+                                               nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+    pybind11_add_module(hfdem_python python/hfdem_module.cpp)
+    target_link_libraries(hfdem_python PRIVATE hfdem_lib_pic)
+    # The batch runner of hfdem.sweep starts this program for each case.
+    target_compile_definitions(hfdem_python PRIVATE HFDEM_PROGRAM="$<TARGET_FILE:hfdem>")
+    add_dependencies(hfdem_python hfdem)
+    set_target_properties(hfdem_python PROPERTIES OUTPUT_NAME _hfdem
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/hfdem)
+    configure_file(python/hfdem/__init__.py ${CMAKE_BINARY_DIR}/python/hfdem/__init__.py COPYONLY)
+    set(HFDEM_PYTHON_BUILT ON)
+  else()
+    message(STATUS "hfdem: pybind11 or the Python headers not found (Debian: pybind11-dev "
+                   "python3-dev): the Python module is not built")
+  endif()
+endif()
 
 if(HFDEM_BUILD_TESTS)
   enable_testing()

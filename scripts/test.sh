@@ -8,11 +8,13 @@ export OMP_WAIT_POLICY=PASSIVE # tests run side by side on few cores: idle threa
 jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
+scripts/install-python-module.sh
 ctest --test-dir build --output-on-failure -j "$jobs" -L 'unit|validation|regression'
 # The benchmarks for a few steps each: a smoke test (no timing is checked).
 bench/run --smoke
 bench/peers/run --smoke >/dev/null # the peer comparison's script, hfdem's part only
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHFDEM_SANITIZE=ON -DHFDEM_BUILD_BENCH=OFF >/dev/null
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHFDEM_SANITIZE=ON -DHFDEM_BUILD_BENCH=OFF \
+    -DHFDEM_BUILD_PYTHON=OFF >/dev/null
 cmake --build build-asan -j "$jobs" --target hfdem_unit_tests hfdem
 ctest --test-dir build-asan --output-on-failure -j "$jobs" -L unit
 # The libFuzzer target of the case-file loader (clang; tests/fuzz), run for a bounded
@@ -20,7 +22,7 @@ ctest --test-dir build-asan --output-on-failure -j "$jobs" -L unit
 # -timeout or over -rss_limit_mb fails the script; the input is in build-fuzz/artifacts.
 fuzz_seconds=${HFDEM_FUZZ_SECONDS:-60}
 CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHFDEM_BUILD_FUZZ=ON \
-    -DHFDEM_BUILD_TESTS=OFF -DHFDEM_BUILD_BENCH=OFF >/dev/null
+    -DHFDEM_BUILD_TESTS=OFF -DHFDEM_BUILD_BENCH=OFF -DHFDEM_BUILD_PYTHON=OFF >/dev/null
 cmake --build build-fuzz -j "$jobs" --target hfdem_fuzz_case_loader
 mkdir -p build-fuzz/corpus build-fuzz/artifacts
 if ! build-fuzz/hfdem_fuzz_case_loader -max_total_time="$fuzz_seconds" -timeout=5 \

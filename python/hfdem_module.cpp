@@ -1,0 +1,165 @@
+// The Python module's C++ part, `hfdem._hfdem` (python/README.md): thin wrappers of the
+// library, no physics and no file formats of its own. The package's Python side
+// (python/hfdem/__init__.py) turns these into load_case, Case, run, Result and sweep.
+
+#include "core/error.hpp"
+#include "core/stop_signal.hpp"
+#include "io/atomic_file.hpp"
+#include "io/case_config.hpp"
+#include "io/case_values.hpp"
+#include "io/checkpoint.hpp"
+#include "scenarios/case_batch.hpp"
+#include "scenarios/case_sweep.hpp"
+#include "scenarios/run_case.hpp"
+
+#include <filesystem>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace py = pybind11;
+
+namespace {
+
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
+// A validated case and where it came from: a file (path) or TOML text, and the
+// overrides over it (key, TOML value text), so that with_overrides loads it again.
+struct Case {
+    std::string path; // empty for a case from text
+    std::string text;
+    std::string label; // the file name in messages
+    Overrides overrides;
+    hfdem::CaseConfig config;
+};
+
+std::vector<hfdem::CaseOverride> as_overrides(const Overrides& pairs) {
+    std::vector<hfdem::CaseOverride> out;
+    for (const auto& [key, value] : pairs)
+        out.push_back({key, value});
+    return out;
+}
+
+Case load(std::string path, std::string text, std::string label, Overrides overrides) {
+    Case c{std::move(path), std::move(text), std::move(label), std::move(overrides), {}};
+    c.config = c.path.empty() ? hfdem::parse_case_text(c.text, c.label, as_overrides(c.overrides))
+                              : hfdem::load_case_file(c.path, as_overrides(c.overrides));
+    return c;
+}
+
+py::object as_python(const hfdem::CaseValue& value) {
+    return std::visit([](const auto& v) -> py::object { return py::cast(v); }, value);
+}
+
+py::object entry(const Case& c, const std::string& key) {
+    for (const hfdem::CaseEntry& e : hfdem::case_entries(c.config))
+        if (e.path == key)
+            return as_python(e.value);
+    throw py::key_error("no key '" + key +
+                        "' in this case (unknown, or not applicable to it, as "
+                        "specimen.diameter_mm of a rectangle; keys() lists them)");
+}
+
+std::pair<std::string, int> run(const Case& c, const std::string& out, int threads, bool overwrite,
+                                bool resume, bool quiet) {
+    hfdem::CaseRunRequest request;
+    request.out_dir = out;
+    request.threads = threads;
+    request.quiet = quiet;
+    request.mode = resume      ? hfdem::OutputMode::resume
+                   : overwrite ? hfdem::OutputMode::overwrite
+                               : hfdem::OutputMode::fresh;
+    request.case_label = c.path.empty() ? c.label : c.path;
+    hfdem::ScenarioResult result;
+    {
+        py::gil_scoped_release unlocked; // the run takes minutes; other Python threads go on
+        result = hfdem::run_case_into_directory(c.config, request);
+    }
+    return {result.summary.dump(), result.stop_signal};
+}
+
+// The sweep of hfdem sweep: the base case written as OUT/base.toml (resolved), the
+// cases in OUT/cases, the batch, the table. Returns the batch's signal (0: ran to its end)
+// and the number of failed cases.
+std::pair<int, int>
+sweep(const Case& base, const std::string& name,
+      const std::vector<std::pair<std::string, std::vector<std::string>>>& factors,
+      bool one_at_a_time, const std::string& out, int jobs, int threads, bool quiet) {
+    std::vector<hfdem::SweepFactor> f;
+    for (const auto& [key, values] : factors)
+        f.push_back({key, values});
+    const std::filesystem::path dir = out;
+    std::filesystem::create_directories(dir);
+    const std::filesystem::path base_file = dir / (name + ".toml");
+    const std::string text =
+        hfdem::resolved_case_toml(base.config, "# The base case of a sweep (hfdem.sweep).\n");
+    hfdem::write_file_atomically(base_file, text);
+    const auto cases = hfdem::sweep_cases(
+        name, f, one_at_a_time ? hfdem::SweepDesign::one_at_a_time : hfdem::SweepDesign::factorial);
+    const auto batch = hfdem::write_sweep_cases(base_file, cases, dir / "cases");
+    hfdem::BatchOptions options;
+    options.program = HFDEM_PROGRAM;
+    options.out_dir = dir;
+    options.jobs = jobs;
+    options.threads = threads;
+    options.quiet = quiet;
+    hfdem::BatchOutcome outcome;
+    {
+        py::gil_scoped_release unlocked;
+        const hfdem::StopSignalScope signals;
+        options.stop_signal = hfdem::requested_stop_signal;
+        outcome = hfdem::run_case_batch(batch, options);
+    }
+    std::vector<std::string> names;
+    for (const hfdem::BatchCase& c : batch)
+        names.push_back(c.name);
+    hfdem::write_comparison(dir, names);
+    return {outcome.stop_signal, outcome.failed};
+}
+
+} // namespace
+
+PYBIND11_MODULE(_hfdem, m) {
+    m.doc() = "hfdem's C++ library (use the hfdem package, not this module)";
+    py::register_exception<hfdem::InputError>(m, "InputError", PyExc_ValueError);
+    py::register_exception<hfdem::CheckpointError>(m, "CheckpointError", PyExc_RuntimeError);
+    py::register_exception<hfdem::SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+    py::register_exception<hfdem::BatchError>(m, "BatchError", PyExc_ValueError);
+
+    py::class_<Case>(m, "Case")
+        .def_static("_load", &load, py::arg("path"), py::arg("text"), py::arg("label"),
+                    py::arg("overrides"))
+        .def("__getitem__", &entry)
+        .def("keys",
+             [](const Case& c) {
+                 std::vector<std::string> keys;
+                 for (const hfdem::CaseEntry& e : hfdem::case_entries(c.config))
+                     keys.push_back(e.path);
+                 return keys;
+             })
+        .def("to_toml",
+             [](const Case& c) {
+                 return hfdem::resolved_case_toml(c.config, "# A resolved case (hfdem).\n");
+             })
+        .def("_with_overrides",
+             [](const Case& c, const Overrides& more) {
+                 Overrides all = c.overrides;
+                 all.insert(all.end(), more.begin(), more.end());
+                 return load(c.path, c.text, c.label, all);
+             })
+        .def_property_readonly("path", [](const Case& c) { return c.path; })
+        .def_property_readonly("overrides", [](const Case& c) { return c.overrides; })
+        .def_property_readonly("fingerprint",
+                               [](const Case& c) { return hfdem::case_fingerprint(c.config); })
+        .def_property_readonly("scenario", [](const Case& c) {
+            return std::string(hfdem::scenario_name(c.config.scenario));
+        });
+    m.def("_run", &run, py::arg("case"), py::arg("out"), py::arg("threads"), py::arg("overwrite"),
+          py::arg("resume"), py::arg("quiet"));
+    m.def("_sweep", &sweep, py::arg("case"), py::arg("name"), py::arg("factors"),
+          py::arg("one_at_a_time"), py::arg("out"), py::arg("jobs"), py::arg("threads"),
+          py::arg("quiet"));
+    m.attr("program") = HFDEM_PROGRAM;
+}

@@ -1,0 +1,146 @@
+"""The Python module against the program: the same case, the same run, the same files.
+
+Run by ctest (PythonApi, tier validation) with PYTHONPATH at build/python, HFDEM_BINARY
+the program and HFDEM_SOURCE_DIR the tree. A tiny mass-scaled hydrofrac case: seconds.
+"""
+
+import json
+import os
+import pathlib
+import subprocess
+import tempfile
+import unittest
+
+import hfdem
+
+SOURCE = pathlib.Path(os.environ.get("HFDEM_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
+PROGRAM = os.environ.get("HFDEM_BINARY", str(SOURCE / "build" / "hfdem"))
+
+# 24 x 24 mm, r 0.5-1.0 mm (about 250 particles), a 6 mm hole, model B micro-parameters,
+# masses scaled by 100, R = 2e4 MPa/s, 1 ms of injection.
+TINY = """scenario = "hydrofrac"
+title = "tiny hydrofrac"
+[specimen]
+outline = "rectangle"
+width_mm = 24.0
+height_mm = 24.0
+borehole_diameter_mm = 6.0
+radius_min_mm = 0.5
+radius_max_mm = 1.0
+seed = 1
+[rock]
+young_modulus_gpa = 84
+stiffness_ratio = 0.7
+tensile_strength_mpa = 21.0
+shear_strength_mpa = 249.0
+[time]
+density_scaling = 100.0
+[output]
+interval_steps = 200
+[fluid]
+zero_load_aperture_m = 5.775e-7
+[confinement]
+stress_x_mpa = 10.0
+stress_y_mpa = 5.0
+ramp_steps = 3000
+[injection]
+pressurizing_rate_mpa_s = 20000.0
+max_time_s = 0.001
+"""
+
+# The keys that say how and where a run was made, not what it gave.
+SESSION_KEYS = ("wall_time_s", "case_file", "particle_steps_per_s")
+
+
+def untimed(summary):
+    return {k: v for k, v in summary.items() if k not in SESSION_KEYS}
+
+
+class CaseAsData(unittest.TestCase):
+    def test_keys_values_and_overrides(self):
+        case = hfdem.load_case(SOURCE / "examples" / "reference" / "A1-low.toml")
+        self.assertEqual(case.scenario, "hydrofrac")
+        self.assertEqual(case["fluid.viscosity_pa_s"], 1e-4)
+        self.assertEqual(case["injection.stop_at_fluid_boundary"], True)
+        self.assertEqual(case["fluid.scheme"], "implicit")
+        self.assertIn("rock.young_modulus_gpa", case.keys())
+        slower = case.with_overrides({"injection.pressurizing_rate_mpa_s": 100,
+                                      "fluid.scheme": "explicit"})
+        self.assertEqual(slower["injection.pressurizing_rate_mpa_s"], 100.0)
+        self.assertEqual(slower["fluid.scheme"], "explicit")
+        self.assertEqual(case["injection.pressurizing_rate_mpa_s"], 1000.0)  # unchanged
+        self.assertNotEqual(slower.fingerprint, case.fingerprint)
+        # The stop criteria are not part of the fingerprint (docs/long-runs.md).
+        self.assertEqual(case.with_overrides({"injection.max_time_s": 1.0}).fingerprint,
+                         case.fingerprint)
+        # The resolved TOML loads back to the same case.
+        self.assertEqual(hfdem.load_case(slower.to_toml()).fingerprint, slower.fingerprint)
+        with self.assertRaises(KeyError):
+            case["specimen.diameter_mm"]  # not applicable to a rectangle
+
+    def test_bad_values_raise_input_error_with_the_cli_text(self):
+        with self.assertRaises(hfdem.InputError) as caught:
+            hfdem.load_case(TINY, overrides={"fluid.viscosity_pa_s": -1.0})
+        message = str(caught.exception)
+        self.assertIn("key 'fluid.viscosity_pa_s': got -1, expected value > 0", message)
+        with self.assertRaises(hfdem.InputError) as caught:
+            hfdem.load_case(TINY, overrides={"fluid.viscosty_pa_s": 0.1})
+        self.assertIn("did you mean 'viscosity_pa_s'", str(caught.exception))
+        with self.assertRaises(hfdem.InputError):
+            hfdem.load_case("no/such/case.toml")
+        self.assertTrue(issubclass(hfdem.InputError, ValueError))
+
+
+class RunAsTheProgramDoes(unittest.TestCase):
+    def test_the_same_run_as_hfdem_run(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            tmp = pathlib.Path(tmp)
+            (tmp / "tiny.toml").write_text(TINY)
+            subprocess.run([PROGRAM, "run", str(tmp / "tiny.toml"), "--out", str(tmp / "cli"),
+                            "--threads", "1", "--quiet", "--no-plots"], check=True,
+                           stdout=subprocess.DEVNULL)
+            result = hfdem.run(hfdem.load_case(tmp / "tiny.toml"), tmp / "api", threads=1)
+            cli = json.loads((tmp / "cli" / "summary.json").read_text())
+            self.assertEqual(untimed(result.summary), untimed(cli))
+            for name in ("cracks.csv", "timeseries.csv", "particles.csv", "bonds.csv"):
+                self.assertEqual((tmp / "api" / name).read_bytes(),
+                                 (tmp / "cli" / name).read_bytes(), name)
+            series = result.timeseries
+            rows = (tmp / "cli" / "timeseries.csv").read_text().splitlines()
+            self.assertEqual(len(series), len(rows) - 1)
+            self.assertEqual(list(series.dtype.names), rows[0].split(","))
+            # The peak over all steps is at least the largest sampled pressure (the CSV
+            # holds 9 significant digits).
+            self.assertLessEqual(float(series["borehole_pressure_mpa"].max()),
+                                 result.summary["breakdown_pressure_mpa"] * (1 + 1e-8))
+            cracks = result.cracks
+            if cracks is not None:
+                self.assertIn("mode", cracks.dtype.names)
+                self.assertEqual(len(cracks), result.summary["cracks_tensile"] +
+                                 result.summary["cracks_shear"])
+            # A fresh run refuses a directory that holds one; overwrite=True takes it.
+            with self.assertRaises(Exception):
+                hfdem.run(TINY, tmp / "api", threads=1)
+            again = hfdem.run(TINY, tmp / "api", threads=1, overwrite=True)
+            self.assertEqual(untimed(again.summary)["steps"], cli["steps"])
+
+
+class Sweep(unittest.TestCase):
+    def test_a_factorial_through_the_batch_runner(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = pathlib.Path(tmp) / "study"
+            table = hfdem.sweep(hfdem.load_case(TINY),
+                                {"fluid.viscosity_pa_s": [1e-4, 0.01]}, out=out, jobs=2)
+            rows = table.to_dict("records") if hasattr(table, "to_dict") else table
+            self.assertEqual(len(rows), 2)
+            self.assertEqual([str(r["case"]) for r in rows],
+                             ["case-viscosity_pa_s=0.0001", "case-viscosity_pa_s=0.01"])
+            self.assertEqual([float(r["fluid.viscosity_pa_s"]) for r in rows], [1e-4, 0.01])
+            self.assertTrue(all(str(r["status"]) == "finished" for r in rows))
+            # Each case ran the resolved case with its value.
+            summary = json.loads((out / "case-viscosity_pa_s=0.01" / "summary.json").read_text())
+            self.assertEqual(summary["inputs"]["fluid.viscosity_pa_s"], 0.01)
+
+
+if __name__ == "__main__":
+    unittest.main()
