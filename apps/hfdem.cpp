@@ -71,9 +71,7 @@ int command_run(const std::string& case_file, const std::vector<std::string>& se
     request.out_dir = out_dir;
     request.threads = threads;
     request.quiet = quiet;
-    request.mode = resume      ? hfdem::OutputMode::resume
-                   : overwrite ? hfdem::OutputMode::overwrite
-                               : hfdem::OutputMode::fresh;
+    request.mode = hfdem::output_mode(resume, overwrite);
     request.case_label = case_file;
     const hfdem::ScenarioResult result = hfdem::run_case_into_directory(config, request);
     if (result.stop_signal != 0) {
@@ -106,8 +104,7 @@ int command_check(const std::string& case_file, const std::vector<std::string>& 
 
 int command_pack(const std::string& case_file, const std::string& out_dir, bool overwrite) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
-    hfdem::prepare_output_directory(out_dir, overwrite ? hfdem::OutputMode::overwrite
-                                                       : hfdem::OutputMode::fresh);
+    hfdem::prepare_output_directory(out_dir, hfdem::output_mode(false, overwrite));
     const auto start = std::chrono::steady_clock::now();
     const hfdem::Packing packing = hfdem::pack_specimen(config.packing);
     const double seconds =
@@ -153,8 +150,7 @@ int command_calibrate_permeability(const std::string& case_file, const std::stri
     hfdem::check_permeability_calibration(config, calibration);
     hfdem::validate_case_with_specimen(config); // before anything is written
     if (!out_dir.empty())
-        hfdem::prepare_output_directory(out_dir, overwrite ? hfdem::OutputMode::overwrite
-                                                           : hfdem::OutputMode::fresh);
+        hfdem::prepare_output_directory(out_dir, hfdem::output_mode(false, overwrite));
     hfdem::install_stop_signal_handlers();
     hfdem::RunOptions options;
     options.threads = threads;

@@ -68,9 +68,7 @@ std::pair<std::string, int> run(const Case& c, const std::string& out, int threa
     request.out_dir = out;
     request.threads = threads;
     request.quiet = quiet;
-    request.mode = resume      ? hfdem::OutputMode::resume
-                   : overwrite ? hfdem::OutputMode::overwrite
-                               : hfdem::OutputMode::fresh;
+    request.mode = hfdem::output_mode(resume, overwrite);
     request.case_label = c.path.empty() ? c.label : c.path;
     hfdem::ScenarioResult result;
     {

@@ -10,6 +10,11 @@ enum class OutputMode {
     resume,    // the directory of an earlier run of the case, holding its checkpoint
 };
 
+// The mode of the --resume and --overwrite flags (resume wins; neither: fresh).
+inline OutputMode output_mode(bool resume, bool overwrite) {
+    return resume ? OutputMode::resume : overwrite ? OutputMode::overwrite : OutputMode::fresh;
+}
+
 // Readies `dir` for a run. fresh: creates it if needed, refuses (std::runtime_error)
 // a non-empty one. overwrite: creates it if needed, removes DIR/checkpoint.bin and the
 // figures directory DIR/figures/.
