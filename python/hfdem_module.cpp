@@ -10,9 +10,14 @@
 #include "io/checkpoint.hpp"
 #include "scenarios/case_batch.hpp"
 #include "scenarios/case_sweep.hpp"
+#include "scenarios/platen_test.hpp"
 #include "scenarios/run_case.hpp"
+#include "scenarios/specimen_setup.hpp"
 
+#include <cstddef>
 #include <filesystem>
+#include <memory>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <string>
@@ -117,6 +122,53 @@ sweep(const Case& base, const std::string& name,
     return {outcome.stop_signal, outcome.failed};
 }
 
+// A built specimen to step from a script: the case's packing, bonds and walls (the
+// walls of its scenario: the servo walls of a confined test, the platens of a UCS or
+// Brazilian test), the fluid off, nothing run yet.
+struct BuiltSpecimen {
+    std::unique_ptr<hfdem::Simulation> simulation;
+
+    explicit BuiltSpecimen(const Case& c) {
+        const bool platens = c.config.scenario == hfdem::ScenarioKind::ucs ||
+                             c.config.scenario == hfdem::ScenarioKind::brazilian;
+        hfdem::Specimen specimen = hfdem::build_specimen(
+            c.config, platens ? hfdem::platen_test_walls : hfdem::confinement_walls(c.config));
+        simulation = std::move(specimen.simulation);
+    }
+};
+
+// A read-only NumPy view (no copy) of `count` records of `stride` bytes from `first`,
+// `columns` values of T each, kept alive by `owner` (the Python Simulation).
+template <class T>
+py::array view(const void* first, std::size_t count, std::size_t stride, std::size_t columns,
+               py::handle owner) {
+    std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(count)};
+    std::vector<py::ssize_t> strides{static_cast<py::ssize_t>(stride)};
+    if (columns > 1) {
+        shape.push_back(static_cast<py::ssize_t>(columns));
+        strides.push_back(static_cast<py::ssize_t>(sizeof(T)));
+    }
+    py::array a(py::dtype::of<T>(), shape, strides, first, owner);
+    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+    return a;
+}
+
+template <class T> py::array column(const std::vector<T>& values, py::handle owner) {
+    return view<T>(values.data(), values.size(), sizeof(T), 1, owner);
+}
+
+py::array vectors(const std::vector<hfdem::Vec2>& values, py::handle owner) {
+    static_assert(sizeof(hfdem::Vec2) == 2 * sizeof(double));
+    return view<double>(values.data(), values.size(), sizeof(hfdem::Vec2), 2, owner);
+}
+
+template <class T>
+py::array bond_field(const hfdem::Bonds& bonds, std::size_t offset, std::size_t columns,
+                     py::handle owner) {
+    const auto* first = reinterpret_cast<const unsigned char*>(bonds.data()) + offset;
+    return view<T>(first, bonds.size(), sizeof(hfdem::Bond), columns, owner);
+}
+
 } // namespace
 
 PYBIND11_MODULE(_hfdem, m) {
@@ -153,6 +205,85 @@ PYBIND11_MODULE(_hfdem, m) {
                                [](const Case& c) { return hfdem::case_fingerprint(c.config); })
         .def_property_readonly("scenario", [](const Case& c) {
             return std::string(hfdem::scenario_name(c.config.scenario));
+        });
+    using hfdem::Bond;
+    py::class_<BuiltSpecimen>(m, "Simulation")
+        .def(py::init<const Case&>(), py::arg("case"))
+        .def(
+            "step",
+            [](BuiltSpecimen& s, std::int64_t n) {
+                py::gil_scoped_release unlocked;
+                for (std::int64_t k = 0; k < n; ++k)
+                    s.simulation->step();
+            },
+            py::arg("n") = 1)
+        .def_property_readonly("time_s",
+                               [](const BuiltSpecimen& s) { return s.simulation->time(); })
+        .def_property_readonly("step_count",
+                               [](const BuiltSpecimen& s) { return s.simulation->step_count(); })
+        .def_property_readonly("time_step_s",
+                               [](const BuiltSpecimen& s) { return s.simulation->time_step(); })
+        .def("kinetic_energy",
+             [](const BuiltSpecimen& s) { return s.simulation->kinetic_energy(); })
+        .def_property_readonly("positions",
+                               [](py::object self) {
+                                   const auto& s = self.cast<const BuiltSpecimen&>();
+                                   return vectors(s.simulation->particles().position, self);
+                               })
+        .def_property_readonly("velocities",
+                               [](py::object self) {
+                                   const auto& s = self.cast<const BuiltSpecimen&>();
+                                   return vectors(s.simulation->particles().velocity, self);
+                               })
+        .def_property_readonly("forces",
+                               [](py::object self) {
+                                   const auto& s = self.cast<const BuiltSpecimen&>();
+                                   return vectors(s.simulation->particles().force, self);
+                               })
+        .def_property_readonly("radii",
+                               [](py::object self) {
+                                   const auto& s = self.cast<const BuiltSpecimen&>();
+                                   return column(s.simulation->particles().radius, self);
+                               })
+        .def_property_readonly("masses",
+                               [](py::object self) {
+                                   const auto& s = self.cast<const BuiltSpecimen&>();
+                                   return column(s.simulation->particles().mass, self);
+                               })
+        .def_property_readonly("bond_pairs",
+                               [](py::object self) {
+                                   const auto& b =
+                                       self.cast<const BuiltSpecimen&>().simulation->bonds();
+                                   return bond_field<std::int32_t>(b, offsetof(Bond, i), 2, self);
+                               })
+        .def_property_readonly("bond_intact",
+                               [](py::object self) {
+                                   const auto& b =
+                                       self.cast<const BuiltSpecimen&>().simulation->bonds();
+                                   return bond_field<bool>(b, offsetof(Bond, intact), 1, self);
+                               })
+        .def_property_readonly(
+            "bond_normal_forces",
+            [](py::object self) {
+                const auto& b = self.cast<const BuiltSpecimen&>().simulation->bonds();
+                return bond_field<double>(b, offsetof(Bond, normal_force), 1, self);
+            })
+        .def_property_readonly(
+            "bond_shear_forces",
+            [](py::object self) {
+                const auto& b = self.cast<const BuiltSpecimen&>().simulation->bonds();
+                return bond_field<double>(b, offsetof(Bond, shear_force), 1, self);
+            })
+        .def("cracks", [](const BuiltSpecimen& s) {
+            py::list out;
+            for (const hfdem::Crack& c : s.simulation->cracks())
+                out.append(py::dict(py::arg("step") = c.step, py::arg("time_s") = c.time,
+                                    py::arg("x_m") = c.position.x, py::arg("y_m") = c.position.y,
+                                    py::arg("length_m") = c.length,
+                                    py::arg("mode") =
+                                        c.mode == hfdem::CrackMode::tensile ? "tensile" : "shear",
+                                    py::arg("energy_j") = c.energy, py::arg("bond") = c.bond));
+            return out;
         });
     m.def("_run", &run, py::arg("case"), py::arg("out"), py::arg("threads"), py::arg("overwrite"),
           py::arg("resume"), py::arg("quiet"));

@@ -9,6 +9,9 @@
     result.timeseries["borehole_pressure_mpa"]       # a NumPy column
     table = hfdem.sweep(case, {"fluid.viscosity_pa_s": [1e-4, 0.1]}, out="out/study", jobs=2)
 
+    sim = hfdem.Simulation(case)     # a built specimen: step(n), read-only NumPy views
+    sim.step(1000); sim.positions, sim.bond_intact, sim.cracks()
+
 The module wraps the C++ library (the same schema, the same run as `hfdem run`, the
 same batch runner as `hfdem cases`); it re-implements nothing.
 """
@@ -17,11 +20,11 @@ import json
 import os
 import pathlib
 
-from ._hfdem import BatchError, Case, CheckpointError, InputError, SimulationError
+from ._hfdem import BatchError, Case, CheckpointError, InputError, Simulation, SimulationError
 from . import _hfdem
 
-__all__ = ["load_case", "run", "sweep", "Case", "Result", "InputError", "CheckpointError",
-           "SimulationError", "BatchError"]
+__all__ = ["load_case", "run", "sweep", "Case", "Result", "Simulation", "InputError",
+           "CheckpointError", "SimulationError", "BatchError"]
 
 
 def _toml_value(value):

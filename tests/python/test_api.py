@@ -125,6 +125,34 @@ class RunAsTheProgramDoes(unittest.TestCase):
             self.assertEqual(untimed(again.summary)["steps"], cli["steps"])
 
 
+class BuiltSpecimen(unittest.TestCase):
+    def test_views_are_live_read_only_and_physical(self):
+        import numpy
+        case = hfdem.load_case(TINY)
+        sim = hfdem.Simulation(case)
+        positions = sim.positions
+        n = len(sim.radii)
+        self.assertGreater(n, 100)
+        self.assertEqual(positions.shape, (n, 2))
+        self.assertFalse(positions.flags.writeable)
+        with self.assertRaises(ValueError):
+            positions[0, 0] = 1.0
+        # m = rho pi r^2 t, times the case's density scaling (100).
+        expected = 2620.0 * numpy.pi * sim.radii ** 2 * 1.0 * 100.0
+        numpy.testing.assert_allclose(sim.masses, expected, rtol=1e-12)
+        pairs = sim.bond_pairs
+        self.assertEqual(pairs.shape[1], 2)
+        self.assertTrue(((pairs >= 0) & (pairs < n)).all())
+        self.assertTrue(sim.bond_intact.all())
+        before = positions.copy()
+        sim.step(200)
+        self.assertEqual(sim.step_count, 200)
+        self.assertAlmostEqual(sim.time_s, 200 * sim.time_step_s, delta=1e-9 * sim.time_s)
+        # The view taken before the steps shows the moved particles: no copy.
+        self.assertGreater(float(abs(positions - before).max()), 0.0)
+        self.assertEqual(sim.cracks(), [])
+
+
 class Sweep(unittest.TestCase):
     def test_a_factorial_through_the_batch_runner(self):
         with tempfile.TemporaryDirectory() as tmp:
