@@ -67,14 +67,46 @@ py::object entry(const Case& c, const std::string& key) {
                         "specimen.diameter_mm of a rectangle; keys() lists them)");
 }
 
+// The status as the callback's dict: SI values, None for what the scenario does not
+// report.
+py::dict status_dict(const hfdem::ProgressStatus& s) {
+    const auto optional = [](const auto& v) { return v ? py::cast(*v) : py::none(); };
+    return py::dict(
+        py::arg("phase") = s.phase, py::arg("step") = s.step, py::arg("time_s") = s.time,
+        py::arg("borehole_pressure_pa") = optional(s.borehole_pressure),
+        py::arg("peak_pressure_pa") = optional(s.peak_pressure),
+        py::arg("cracks_tensile") = optional(s.cracks_tensile),
+        py::arg("cracks_shear") = optional(s.cracks_shear),
+        py::arg("steps_per_s") = s.steps_per_second, py::arg("eta_s") = optional(s.eta_seconds),
+        py::arg("eta_is_bound") = s.eta_is_bound);
+}
+
 std::pair<std::string, int> run(const Case& c, const std::string& out, int threads, bool overwrite,
-                                bool resume, bool quiet) {
+                                bool resume, bool quiet, py::object progress) {
     hfdem::CaseRunRequest request;
     request.out_dir = out;
     request.threads = threads;
     request.quiet = quiet;
     request.mode = hfdem::output_mode(resume, overwrite);
     request.case_label = c.path.empty() ? c.label : c.path;
+    if (!progress.is_none()) {
+        // Called from the run with the GIL released: take it for the call. An exception
+        // in the callback is reported and the callback dropped; the run goes on.
+        auto failed = std::make_shared<bool>(false);
+        request.progress = [progress, failed](const hfdem::ProgressStatus& s) {
+            if (*failed)
+                return;
+            py::gil_scoped_acquire locked;
+            try {
+                progress(status_dict(s));
+            } catch (py::error_already_set& e) {
+                *failed = true;
+                py::print("hfdem.run: the progress callback raised", e.what(),
+                          "; it is not called again",
+                          py::arg("file") = py::module_::import("sys").attr("stderr"));
+            }
+        };
+    }
     hfdem::ScenarioResult result;
     {
         py::gil_scoped_release unlocked; // the run takes minutes; other Python threads go on
@@ -286,7 +318,7 @@ PYBIND11_MODULE(_hfdem, m) {
             return out;
         });
     m.def("_run", &run, py::arg("case"), py::arg("out"), py::arg("threads"), py::arg("overwrite"),
-          py::arg("resume"), py::arg("quiet"));
+          py::arg("resume"), py::arg("quiet"), py::arg("progress"));
     m.def("_sweep", &sweep, py::arg("case"), py::arg("name"), py::arg("factors"),
           py::arg("one_at_a_time"), py::arg("out"), py::arg("jobs"), py::arg("threads"),
           py::arg("quiet"));

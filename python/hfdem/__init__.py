@@ -103,16 +103,18 @@ class Result:
         return f"<hfdem.Result {self.out_dir}: {self.summary.get('stop_reason', '')}>"
 
 
-def run(case, out, threads=None, overwrite=False, resume=False, quiet=True):
+def run(case, out, threads=None, overwrite=False, resume=False, quiet=True, progress=None):
     """Runs `case` (a Case, a path or TOML text) into `out`, as `hfdem run` does: the
     same files, bit for bit. The GIL is released while it steps. Ctrl-C (SIGINT) or
     SIGTERM stops it with a checkpoint and a partial report, then raises
-    KeyboardInterrupt; `resume=True` continues it."""
+    KeyboardInterrupt; `resume=True` continues it. `progress`, if given, is called about
+    once a second with a dict (phase, step, time_s, borehole_pressure_pa,
+    peak_pressure_pa, cracks_tensile, cracks_shear, steps_per_s, eta_s, eta_is_bound)."""
     if not isinstance(case, Case):
         case = load_case(case)
     threads = threads or os.cpu_count() or 1
     _, signal = _hfdem._run(case, str(out), int(threads), bool(overwrite), bool(resume),
-                            bool(quiet))
+                            bool(quiet), progress)
     if signal:
         raise KeyboardInterrupt(f"hfdem.run stopped by signal {signal}: the checkpoint and a "
                                 f"partial report are in {out}; continue with resume=True")

@@ -47,19 +47,47 @@ ProgressLine ProgressLine::for_stderr(std::string scenario, bool quiet) {
     return ProgressLine(&std::cerr, std::move(scenario), isatty(fileno(stderr)) != 0, quiet);
 }
 
-bool ProgressLine::due(double wall_s) const {
+void ProgressLine::observe(std::function<void(const ProgressStatus&)> observer, double interval_s) {
+    observer_ = std::move(observer);
+    observer_interval_s_ = interval_s;
+}
+
+bool ProgressLine::line_due(double wall_s) const {
     return out_ != nullptr && (!printed_ || wall_s - last_wall_s_ >= interval_s_);
 }
 
+bool ProgressLine::observer_due(double wall_s) const {
+    return observer_ && (!observed_ || wall_s - last_observed_s_ >= observer_interval_s_);
+}
+
+bool ProgressLine::due(double wall_s) const {
+    return line_due(wall_s) || observer_due(wall_s);
+}
+
 void ProgressLine::update(ProgressStatus status, double wall_s) {
-    if (!due(wall_s))
+    const bool line = line_due(wall_s), observe = observer_due(wall_s);
+    if (!line && !observe)
         return;
-    if (status.steps_per_second <= 0.0 && printed_ && wall_s > last_wall_s_ &&
-        status.step > last_step_)
+    if (status.steps_per_second <= 0.0 && rated_ && wall_s > last_rate_wall_s_ &&
+        status.step > last_rate_step_)
         status.steps_per_second =
-            static_cast<double>(status.step - last_step_) / (wall_s - last_wall_s_);
+            static_cast<double>(status.step - last_rate_step_) / (wall_s - last_rate_wall_s_);
     if (!status.eta_seconds && status.remaining_steps && status.steps_per_second > 0.0)
         status.eta_seconds = std::max(0.0, *status.remaining_steps) / status.steps_per_second;
+    rated_ = true;
+    last_rate_wall_s_ = wall_s;
+    last_rate_step_ = status.step;
+    if (observe) {
+        observed_ = true;
+        last_observed_s_ = wall_s;
+        observer_(status);
+    }
+    if (!line)
+        return;
+    print(status, wall_s);
+}
+
+void ProgressLine::print(const ProgressStatus& status, double wall_s) {
     const std::string line = format_progress(scenario_, status);
     if (terminal_) {
         // Pad over what is left of a longer previous line.

@@ -8,6 +8,7 @@
 // function (tests/unit/test_progress_line.cpp).
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -48,8 +49,13 @@ class ProgressLine {
     // For stderr, with isatty() deciding `terminal`.
     static ProgressLine for_stderr(std::string scenario, bool quiet);
 
-    // Whether a line is due at wall time `wall_s` (seconds on any steady clock). Cheap:
-    // call it as often as you like and build the status only when it says so.
+    // Also hands each status, at most every `interval_s` of wall time, to `observer` (the
+    // Python API's progress callback), printed or not; the status it gets has the steps
+    // per second and the ETA filled in as a printed line would.
+    void observe(std::function<void(const ProgressStatus&)> observer, double interval_s = 1.0);
+
+    // Whether a line (or the observer's call) is due at wall time `wall_s` (seconds on any steady
+    // clock). Cheap: call it as often as you like and build the status only when it says so.
     bool due(double wall_s) const;
     // Prints the status if due (and always for the first call), filling in the steps per
     // second since the previous line when the status has none, and eta_seconds from
@@ -71,6 +77,17 @@ class ProgressLine {
     std::size_t last_length_ = 0;
     double last_wall_s_ = 0.0;
     std::int64_t last_step_ = 0;
+    std::function<void(const ProgressStatus&)> observer_;
+    double observer_interval_s_ = 1.0;
+    bool observed_ = false;
+    double last_observed_s_ = 0.0;
+    double last_rate_wall_s_ = 0.0; // the previous status's wall time and step, for the rate
+    std::int64_t last_rate_step_ = 0;
+    bool rated_ = false;
+
+    bool line_due(double wall_s) const;
+    bool observer_due(double wall_s) const;
+    void print(const ProgressStatus& status, double wall_s);
 };
 
 } // namespace hfdem

@@ -10,6 +10,7 @@
 #include "scenarios/scenario_result.hpp"
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace hfdem {
@@ -20,6 +21,7 @@ struct CaseRunRequest {
     bool quiet = false;
     OutputMode mode = OutputMode::fresh; // resume: continue from out_dir's checkpoint
     std::string case_label;              // summary.json's case_file (the path as given)
+    std::function<void(const ProgressStatus&)> progress; // RunOptions::progress
 };
 
 // The result written to out_dir; result.stop_signal != 0 when a signal stopped it (the

@@ -18,6 +18,8 @@ RunSession::RunSession(const CaseConfig& config, const RunOptions& options, std:
       fingerprint_(case_fingerprint(config)), start_(std::chrono::steady_clock::now()),
       last_checkpoint_time_(start_), progress_(ProgressLine::for_stderr(scenario_, options.quiet)) {
     omp_set_num_threads(options.threads);
+    if (options.progress)
+        progress_.observe(options.progress);
 }
 
 double RunSession::wall_seconds() const {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "fracture/crack.hpp"
+#include "io/progress_line.hpp"
 #include "io/snapshot_files.hpp"
 #include "model/bonds.hpp"
 #include "model/particles.hpp"
@@ -48,6 +49,9 @@ struct RunOptions {
     // Where the files made during the run go as they are made (snapshots, stress maps):
     // the run's output directory. Empty: they are not written.
     std::filesystem::path output_dir;
+    // Given each progress status, at most once a second of wall time, printed or not
+    // (ProgressLine::observe; the Python API's progress callback). Unset: none.
+    std::function<void(const ProgressStatus&)> progress;
 };
 
 // Writes summary.json, timeseries.csv, cracks.csv, particles.csv, bonds.csv and

@@ -99,12 +99,18 @@ class RunAsTheProgramDoes(unittest.TestCase):
             subprocess.run([PROGRAM, "run", str(tmp / "tiny.toml"), "--out", str(tmp / "cli"),
                             "--threads", "1", "--quiet", "--no-plots"], check=True,
                            stdout=subprocess.DEVNULL)
-            result = hfdem.run(hfdem.load_case(tmp / "tiny.toml"), tmp / "api", threads=1)
+            seen = []
+            result = hfdem.run(hfdem.load_case(tmp / "tiny.toml"), tmp / "api", threads=1,
+                               progress=seen.append)
             cli = json.loads((tmp / "cli" / "summary.json").read_text())
             self.assertEqual(untimed(result.summary), untimed(cli))
             for name in ("cracks.csv", "timeseries.csv", "particles.csv", "bonds.csv"):
                 self.assertEqual((tmp / "api" / name).read_bytes(),
                                  (tmp / "cli" / name).read_bytes(), name)
+            # The progress callback: called at least once, steps never going back.
+            self.assertGreater(len(seen), 0)
+            self.assertIn(seen[0]["phase"], ("confinement", "injection"))
+            self.assertEqual([p["step"] for p in seen], sorted(p["step"] for p in seen))
             series = result.timeseries
             rows = (tmp / "cli" / "timeseries.csv").read_text().splitlines()
             self.assertEqual(len(series), len(rows) - 1)

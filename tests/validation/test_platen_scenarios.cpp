@@ -37,7 +37,7 @@ CaseConfig small_case(ScenarioKind kind) {
 
 TEST(PlatenScenarios, UcsReachesPeakThenDrops) {
     const CaseConfig config = small_case(ScenarioKind::ucs);
-    const PlatenTestRun run = run_platen_test(config, RunOptions{1, true, {}, false, {}, {}});
+    const PlatenTestRun run = run_platen_test(config, RunOptions{1, true, {}, false, {}, {}, {}});
     ASSERT_GT(run.samples.size(), 10u);
     const double peak = run.samples[run.peak_index].axial_stress;
     EXPECT_GT(peak, 20e6);   // a bonded rock, not loose sand
@@ -56,7 +56,7 @@ TEST(PlatenScenarios, UcsReachesPeakThenDrops) {
 
 TEST(PlatenScenarios, BrazilianReachesPeakThenDrops) {
     const CaseConfig config = small_case(ScenarioKind::brazilian);
-    const ScenarioResult result = run_brazilian(config, RunOptions{1, true, {}, false, {}, {}});
+    const ScenarioResult result = run_brazilian(config, RunOptions{1, true, {}, false, {}, {}, {}});
     const double sigma_t = result.summary["tensile_strength_mpa"].get<double>();
     EXPECT_GT(sigma_t, 1.0);
     EXPECT_LT(sigma_t, 200.0);
