@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 using namespace hfdem;
 
@@ -98,6 +99,35 @@ TEST(ProgressLine, PlainLinesAreRateLimitedAndComputeTheRateAndEta) {
     EXPECT_EQ(out.str(), "[s] p | step 1000 | t 0.000 ms\n"
                          "[s] p | step 4000 | t 0.000 ms | 200 steps/s | ETA 1m40s\n");
     EXPECT_EQ(count(out.str(), '\r'), 0u);
+}
+
+// The observer (the Python API's progress callback) gets the statuses of a quiet line
+// too, at most once per its interval, with the rate and ETA filled in as a printed line
+// would have them.
+TEST(ProgressLine, AnObserverGetsStatusesOfAQuietLineOncePerInterval) {
+    std::ostringstream out;
+    ProgressLine line(&out, "s", false, true);
+    std::vector<ProgressStatus> seen;
+    line.observe([&](const ProgressStatus& st) { seen.push_back(st); }, 1.0);
+    ProgressStatus st;
+    st.phase = "p";
+    st.step = 1000;
+    st.remaining_steps = 9000.0;
+    EXPECT_TRUE(line.due(0.0));
+    line.update(st, 0.0);
+    st.step = 1500;
+    EXPECT_FALSE(line.due(0.5));
+    line.update(st, 0.5); // within the interval: not observed
+    st.step = 2000;
+    line.update(st, 1.0); // 1000 steps in 1 s since the last status: 1000/s, ETA 9 s
+    ASSERT_EQ(seen.size(), 2u);
+    EXPECT_EQ(seen[0].step, 1000);
+    EXPECT_EQ(seen[0].steps_per_second, 0.0); // no rate yet
+    EXPECT_EQ(seen[1].step, 2000);
+    EXPECT_DOUBLE_EQ(seen[1].steps_per_second, 1000.0);
+    ASSERT_TRUE(seen[1].eta_seconds.has_value());
+    EXPECT_DOUBLE_EQ(*seen[1].eta_seconds, 9.0);
+    EXPECT_EQ(out.str(), ""); // quiet: nothing printed
 }
 
 TEST(ProgressLine, TerminalRefreshesOneLineAndEndsItBeforeAMessage) {
