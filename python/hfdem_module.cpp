@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/stop_signal.hpp"
+#include "hfdem/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/case_config.hpp"
 #include "io/case_values.hpp"
@@ -12,6 +13,7 @@
 #include "scenarios/case_sweep.hpp"
 #include "scenarios/platen_test.hpp"
 #include "scenarios/run_case.hpp"
+#include "scenarios/snapshot.hpp"
 #include "scenarios/specimen_setup.hpp"
 
 #include <cstddef>
@@ -159,8 +161,10 @@ sweep(const Case& base, const std::string& name,
 // Brazilian test), the fluid off, nothing run yet.
 struct BuiltSpecimen {
     std::unique_ptr<hfdem::Simulation> simulation;
+    std::uint64_t fingerprint = 0; // of its case: a checkpoint restores into the same case
 
-    explicit BuiltSpecimen(const Case& c) {
+    BuiltSpecimen() = default;
+    explicit BuiltSpecimen(const Case& c) : fingerprint(hfdem::case_fingerprint(c.config)) {
         const bool platens = c.config.scenario == hfdem::ScenarioKind::ucs ||
                              c.config.scenario == hfdem::ScenarioKind::brazilian;
         hfdem::Specimen specimen = hfdem::build_specimen(
@@ -168,6 +172,34 @@ struct BuiltSpecimen {
         simulation = std::move(specimen.simulation);
     }
 };
+
+// The section name of a Simulation's checkpoint: the engine's state only, no scenario.
+constexpr const char* script_section_name = "script";
+
+void checkpoint(const BuiltSpecimen& s, const std::string& path) {
+    hfdem::Checkpoint c;
+    c.case_fingerprint = s.fingerprint;
+    c.hfdem_version = hfdem::version_string;
+    c.simulation = s.simulation->state();
+    c.scenario = {script_section_name, 1, {}};
+    hfdem::write_checkpoint(path, c);
+}
+
+BuiltSpecimen restore(const Case& c, const std::string& path) {
+    BuiltSpecimen s;
+    s.fingerprint = hfdem::case_fingerprint(c.config);
+    const hfdem::Checkpoint saved = hfdem::read_checkpoint(path, s.fingerprint);
+    if (saved.scenario.name != script_section_name)
+        throw hfdem::CheckpointError("checkpoint " + path + " refused: it holds a " +
+                                     saved.scenario.name +
+                                     " run's state (continue it with hfdem.run(..., "
+                                     "resume=True)), not a Simulation's");
+    s.simulation = std::make_unique<hfdem::Simulation>(hfdem::Particles{}, hfdem::Walls{},
+                                                       hfdem::mechanics_parameters(c.config));
+    const hfdem::FluidParameters fluid = hfdem::fluid_parameters(c.config);
+    s.simulation->restore(saved.simulation, &fluid);
+    return s;
+}
 
 // A read-only NumPy view (no copy) of `count` records of `stride` bytes from `first`,
 // `columns` values of T each, kept alive by `owner` (the Python Simulation).
@@ -306,6 +338,16 @@ PYBIND11_MODULE(_hfdem, m) {
                 const auto& b = self.cast<const BuiltSpecimen&>().simulation->bonds();
                 return bond_field<double>(b, offsetof(Bond, shear_force), 1, self);
             })
+        .def("checkpoint", &checkpoint, py::arg("path"))
+        .def_static("restore", &restore, py::arg("case"), py::arg("path"))
+        .def(
+            "snapshot",
+            [](const BuiltSpecimen& s, const std::string& dir, const std::string& label) {
+                const auto entry = hfdem::write_snapshot_files(
+                    dir, hfdem::take_snapshot(*s.simulation, label, s.simulation->time()));
+                hfdem::write_snapshot_series(dir, {entry});
+            },
+            py::arg("dir"), py::arg("label") = "snapshot")
         .def("cracks", [](const BuiltSpecimen& s) {
             py::list out;
             for (const hfdem::Crack& c : s.simulation->cracks())

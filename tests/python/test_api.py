@@ -157,6 +157,23 @@ class BuiltSpecimen(unittest.TestCase):
         # The view taken before the steps shows the moved particles: no copy.
         self.assertGreater(float(abs(positions - before).max()), 0.0)
         self.assertEqual(sim.cracks(), [])
+        # A checkpoint restores the same state: the two go on bit for bit.
+        with tempfile.TemporaryDirectory() as tmp:
+            sim.checkpoint(os.path.join(tmp, "state.bin"))
+            again = hfdem.Simulation.restore(case, os.path.join(tmp, "state.bin"))
+            self.assertEqual(again.step_count, 200)
+            sim.step(100)
+            again.step(100)
+            self.assertTrue(numpy.array_equal(sim.positions, again.positions))
+            self.assertTrue(numpy.array_equal(sim.bond_normal_forces, again.bond_normal_forces))
+            with self.assertRaises(hfdem.CheckpointError):  # another case
+                hfdem.Simulation.restore(
+                    case.with_overrides({"rock.young_modulus_gpa": 70}),
+                    os.path.join(tmp, "state.bin"))
+            sim.snapshot(tmp, "after_300_steps")
+            self.assertTrue(os.path.exists(os.path.join(tmp, "snapshots.pvd")))
+            self.assertTrue(os.path.exists(os.path.join(tmp, "snapshots",
+                                                        "after_300_steps_particles.vtp")))
 
 
 class Sweep(unittest.TestCase):
