@@ -162,14 +162,36 @@ sweep(const Case& base, const std::string& name,
 struct BuiltSpecimen {
     std::unique_ptr<hfdem::Simulation> simulation;
     std::uint64_t fingerprint = 0; // of its case: a checkpoint restores into the same case
+    hfdem::CaseConfig config;
+    std::vector<std::int32_t> borehole_ring; // known for a built specimen, not a restored one
 
     BuiltSpecimen() = default;
-    explicit BuiltSpecimen(const Case& c) : fingerprint(hfdem::case_fingerprint(c.config)) {
+    explicit BuiltSpecimen(const Case& c)
+        : fingerprint(hfdem::case_fingerprint(c.config)), config(c.config) {
         const bool platens = c.config.scenario == hfdem::ScenarioKind::ucs ||
                              c.config.scenario == hfdem::ScenarioKind::brazilian;
         hfdem::Specimen specimen = hfdem::build_specimen(
             c.config, platens ? hfdem::platen_test_walls : hfdem::confinement_walls(c.config));
+        borehole_ring = hfdem::borehole_ring_particles(specimen.packing);
         simulation = std::move(specimen.simulation);
+    }
+
+    // The fluid on as the hydrofrac scenario switches it on (spec section 6: rock domains
+    // at S_0, the borehole an open cavity, the sides as [fluid.boundary] says), the
+    // borehole pumped at `injection_rate` m^3/s.
+    void enable_fluid(double injection_rate) {
+        if (simulation->fluid().enabled())
+            throw std::invalid_argument("Simulation.enable_fluid: the fluid is on already");
+        const hfdem::SpecimenShape& shape = config.packing.shape;
+        simulation->enable_fluid(hfdem::fluid_parameters(config), borehole_ring, shape.width,
+                                 shape.height);
+        simulation->fluid().set_injection_rate(injection_rate);
+    }
+
+    const hfdem::FluidCoupling& fluid() const {
+        if (!simulation->fluid().enabled())
+            throw std::invalid_argument("the fluid is off: call enable_fluid() first");
+        return simulation->fluid();
     }
 };
 
@@ -188,6 +210,7 @@ void checkpoint(const BuiltSpecimen& s, const std::string& path) {
 BuiltSpecimen restore(const Case& c, const std::string& path) {
     BuiltSpecimen s;
     s.fingerprint = hfdem::case_fingerprint(c.config);
+    s.config = c.config;
     const hfdem::Checkpoint saved = hfdem::read_checkpoint(path, s.fingerprint);
     if (saved.scenario.name != script_section_name)
         throw hfdem::CheckpointError("checkpoint " + path + " refused: it holds a " +
@@ -338,6 +361,24 @@ PYBIND11_MODULE(_hfdem, m) {
                 const auto& b = self.cast<const BuiltSpecimen&>().simulation->bonds();
                 return bond_field<double>(b, offsetof(Bond, shear_force), 1, self);
             })
+        .def("enable_fluid", &BuiltSpecimen::enable_fluid, py::arg("injection_rate_m3_s") = 0.0)
+        .def_property_readonly("borehole_pressure_pa",
+                               [](const BuiltSpecimen& s) { return s.fluid().borehole_pressure(); })
+        // Copies: the domains change with the network (a broken bond merges two).
+        .def("domain_pressures",
+             [](const BuiltSpecimen& s) {
+                 const auto& p = s.fluid().inventory().pressure;
+                 return py::array_t<double>(static_cast<py::ssize_t>(p.size()), p.data());
+             })
+        .def("domain_saturations",
+             [](const BuiltSpecimen& s) {
+                 const hfdem::DomainInventory& inv = s.fluid().inventory();
+                 py::array_t<double> out(static_cast<py::ssize_t>(inv.size()));
+                 auto w = out.mutable_unchecked<1>();
+                 for (std::size_t d = 0; d < inv.size(); ++d)
+                     w(static_cast<py::ssize_t>(d)) = inv.saturation(d);
+                 return out;
+             })
         .def("checkpoint", &checkpoint, py::arg("path"))
         .def_static("restore", &restore, py::arg("case"), py::arg("path"))
         .def(

@@ -157,6 +157,20 @@ class BuiltSpecimen(unittest.TestCase):
         # The view taken before the steps shows the moved particles: no copy.
         self.assertGreater(float(abs(positions - before).max()), 0.0)
         self.assertEqual(sim.cracks(), [])
+        # The fluid on, the borehole pumped: its pressure rises, the domains' saturations
+        # stay in [0, 1] and the borehole is the one saturated domain at first.
+        with self.assertRaises(ValueError):
+            sim.domain_pressures()
+        fluid = hfdem.Simulation(case)
+        fluid.enable_fluid(injection_rate_m3_s=1e-4)
+        self.assertEqual(fluid.borehole_pressure_pa, 0.0)
+        fluid.step(50)
+        self.assertGreater(fluid.borehole_pressure_pa, 0.0)
+        pressures, saturations = fluid.domain_pressures(), fluid.domain_saturations()
+        self.assertEqual(len(pressures), len(saturations))
+        self.assertTrue(((saturations >= 0) & (saturations <= 1)).all())
+        self.assertAlmostEqual(float(pressures.max()), fluid.borehole_pressure_pa,
+                               delta=1e-9 * fluid.borehole_pressure_pa)
         # A checkpoint restores the same state: the two go on bit for bit.
         with tempfile.TemporaryDirectory() as tmp:
             sim.checkpoint(os.path.join(tmp, "state.bin"))
