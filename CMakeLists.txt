@@ -73,7 +73,7 @@ configure_file(python/hfdem_plot.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/hfdem_plot
 set_source_files_properties(src/io/plot_runner.cpp PROPERTIES COMPILE_DEFINITIONS
   HFDEM_PLOT_SCRIPT_SOURCE="${CMAKE_SOURCE_DIR}/python/hfdem_plot.py")
 
-# The Python module (python/README.md): the library again as position-independent code
+# The Python module (docs/python.md): the library again as position-independent code
 # (the program's own copy stays as it is), wrapped by python/hfdem_module.cpp, into
 # build/python/hfdem/ next to the package's Python files. Debian's interpreter
 # (/usr/bin/python3, whose numpy the package uses) unless Python_EXECUTABLE is given.

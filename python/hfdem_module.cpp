@@ -1,4 +1,4 @@
-// The Python module's C++ part, `hfdem._hfdem` (python/README.md): thin wrappers of the
+// The Python module's C++ part, `hfdem._hfdem` (docs/python.md): thin wrappers of the
 // library, no physics and no file formats of its own. The package's Python side
 // (python/hfdem/__init__.py) turns these into load_case, Case, run, Result and sweep.
 
@@ -123,7 +123,8 @@ std::pair<std::string, int> run(const Case& c, const std::string& out, int threa
 std::pair<int, int>
 sweep(const Case& base, const std::string& name,
       const std::vector<std::pair<std::string, std::vector<std::string>>>& factors,
-      bool one_at_a_time, const std::string& out, int jobs, int threads, bool quiet) {
+      const std::vector<Overrides>& listed, bool one_at_a_time, const std::string& out, int jobs,
+      int threads, bool quiet) {
     std::vector<hfdem::SweepFactor> f;
     for (const auto& [key, values] : factors)
         f.push_back({key, values});
@@ -133,8 +134,14 @@ sweep(const Case& base, const std::string& name,
     const std::string text =
         hfdem::resolved_case_toml(base.config, "# The base case of a sweep (hfdem.sweep).\n");
     hfdem::write_file_atomically(base_file, text);
-    const auto cases = hfdem::sweep_cases(
-        name, f, one_at_a_time ? hfdem::SweepDesign::one_at_a_time : hfdem::SweepDesign::factorial);
+    // The factorial (or one factor at a time) of `factors`, or the cases `listed`.
+    std::vector<hfdem::SweepCase> cases;
+    if (listed.empty())
+        cases = hfdem::sweep_cases(name, f,
+                                   one_at_a_time ? hfdem::SweepDesign::one_at_a_time
+                                                 : hfdem::SweepDesign::factorial);
+    for (const Overrides& o : listed)
+        cases.push_back(hfdem::sweep_case(name, as_overrides(o)));
     const auto batch = hfdem::write_sweep_cases(base_file, cases, dir / "cases");
     hfdem::BatchOptions options;
     options.program = HFDEM_PROGRAM;
@@ -362,6 +369,19 @@ PYBIND11_MODULE(_hfdem, m) {
                 return bond_field<double>(b, offsetof(Bond, shear_force), 1, self);
             })
         .def("enable_fluid", &BuiltSpecimen::enable_fluid, py::arg("injection_rate_m3_s") = 0.0)
+        .def(
+            "set_injection_rate",
+            [](BuiltSpecimen& s, double rate) {
+                s.fluid(); // the fluid must be on
+                s.simulation->fluid().set_injection_rate(rate);
+            },
+            py::arg("injection_rate_m3_s"))
+        .def_property_readonly(
+            "borehole_volume_m3",
+            [](const BuiltSpecimen& s) {
+                const auto& f = s.fluid();
+                return f.inventory().apparent_volume[static_cast<std::size_t>(f.borehole_domain())];
+            })
         .def_property_readonly("borehole_pressure_pa",
                                [](const BuiltSpecimen& s) { return s.fluid().borehole_pressure(); })
         // Copies: the domains change with the network (a broken bond merges two).
@@ -402,8 +422,9 @@ PYBIND11_MODULE(_hfdem, m) {
         });
     m.def("_run", &run, py::arg("case"), py::arg("out"), py::arg("threads"), py::arg("overwrite"),
           py::arg("resume"), py::arg("quiet"), py::arg("progress"));
-    m.def("_sweep", &sweep, py::arg("case"), py::arg("name"), py::arg("factors"),
+    m.def("_sweep", &sweep, py::arg("case"), py::arg("name"), py::arg("factors"), py::arg("listed"),
           py::arg("one_at_a_time"), py::arg("out"), py::arg("jobs"), py::arg("threads"),
           py::arg("quiet"));
     m.attr("program") = HFDEM_PROGRAM;
+    m.attr("version") = hfdem::version_string;
 }

@@ -8,7 +8,7 @@ packages=(
     libtomlplusplus-dev libcli11-dev libfmt-dev libeigen3-dev nlohmann-json3-dev
     libgtest-dev libgmock-dev libbenchmark-dev
     clang clang-format libclang-rt-14-dev libomp-14-dev
-    python3 python3-matplotlib python3-numpy python3-dev pybind11-dev
+    python3 python3-matplotlib python3-numpy python3-dev pybind11-dev python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target hfdem
-# The Python module too (import hfdem; python/README.md), when pybind11 is there.
+# The Python module too (import hfdem; docs/python.md), when pybind11 is there.
 if cmake --build build --target help | grep -q hfdem_python; then
     cmake --build build -j "$(nproc)" --target hfdem_python
     scripts/install-python-module.sh

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds hfdem and runs the test suite: the Release build (unit + validation +
-# regression tiers), the AddressSanitizer + UBSan build of the unit tier, and a bounded
+# regression tiers, then the Python module's pytest tier), the AddressSanitizer + UBSan build of the unit tier, and a bounded
 # run of the case-loader fuzzer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,6 +10,10 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
 scripts/install-python-module.sh
 ctest --test-dir build --output-on-failure -j "$jobs" -L 'unit|validation|regression'
+# The Python module's tests (tests/python, pytest): its API against the program's runs.
+if ls build/python/hfdem/_hfdem*.so >/dev/null 2>&1; then
+    (cd tests/python && /usr/bin/python3 -m pytest -q)
+fi
 # The benchmarks for a few steps each: a smoke test (no timing is checked).
 bench/run --smoke
 bench/peers/run --smoke >/dev/null # the peer comparison's script, hfdem's part only

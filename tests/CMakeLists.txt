@@ -32,10 +32,3 @@ target_compile_definitions(hfdem_regression_tests PRIVATE HFDEM_SOURCE_DIR="${CM
 add_dependencies(hfdem_regression_tests hfdem)
 gtest_discover_tests(hfdem_regression_tests PROPERTIES LABELS regression DISCOVERY_TIMEOUT 60)
 
-# The Python module (tier "validation"): its API against the program's own results.
-if(HFDEM_PYTHON_BUILT)
-  add_test(NAME PythonApi COMMAND ${Python_EXECUTABLE} -m unittest -v test_api
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(PythonApi PROPERTIES LABELS validation TIMEOUT 300 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HFDEM_BINARY=$<TARGET_FILE:hfdem>;HFDEM_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_WAIT_POLICY=PASSIVE")
-endif()

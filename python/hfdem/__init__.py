@@ -1,4 +1,4 @@
-"""hfdem from Python: cases as data, runs and parameter studies (python/README.md).
+"""hfdem from Python: cases as data, runs and parameter studies (docs/python.md).
 
     import hfdem
     case = hfdem.load_case("examples/reference/A1-low.toml",
@@ -23,7 +23,9 @@ import pathlib
 from ._hfdem import BatchError, Case, CheckpointError, InputError, Simulation, SimulationError
 from . import _hfdem
 
-__all__ = ["load_case", "run", "sweep", "Case", "Result", "Simulation", "InputError",
+__version__ = _hfdem.version
+
+__all__ = ["__version__", "load_case", "run", "sweep", "Case", "Result", "Simulation", "InputError",
            "CheckpointError", "SimulationError", "BatchError"]
 
 
@@ -123,7 +125,8 @@ def run(case, out, threads=None, overwrite=False, resume=False, quiet=True, prog
 
 def sweep(case, factors, out, jobs=1, threads=None, one_at_a_time=False, quiet=True):
     """A parameter study of `case`: `factors` {"dotted.key": [values...]} as the full
-    factorial (or, one_at_a_time, the base case and each value alone), each case a
+    factorial (or, one_at_a_time, the base case and each value alone), or a list of
+    override dicts (one case each: [{"a.b": 1}, {"a.b": 2, "c.d": "x"}]), each case a
     resolved case file in OUT/cases run by the batch runner of `hfdem cases` (resumable:
     the same call skips the finished cases). Returns the table of OUT/comparison.csv,
     whose first columns are the varied keys: a pandas DataFrame when pandas is installed,
@@ -132,10 +135,15 @@ def sweep(case, factors, out, jobs=1, threads=None, one_at_a_time=False, quiet=T
     if not isinstance(case, Case):
         case = load_case(case)
     name = pathlib.Path(case.path).stem if case.path else "case"
-    pairs = [(str(k), [_toml_value(v) for v in values]) for k, values in factors.items()]
+    if isinstance(factors, dict):
+        pairs, listed = [(str(k), [_toml_value(v) for v in vs]) for k, vs in factors.items()], []
+    else:  # a given list of override dicts, one case each
+        pairs, listed = [], [_pairs(o) for o in factors]
+        if not listed:
+            raise ValueError("hfdem.sweep: an empty list of cases")
     threads = threads or (1 if jobs > 1 else (os.cpu_count() or 1))
-    signal, failed = _hfdem._sweep(case, name, pairs, bool(one_at_a_time), str(out), int(jobs),
-                                   int(threads), bool(quiet))
+    signal, failed = _hfdem._sweep(case, name, pairs, listed, bool(one_at_a_time), str(out),
+                                   int(jobs), int(threads), bool(quiet))
     if signal:
         raise KeyboardInterrupt(f"hfdem.sweep stopped by signal {signal}; the same call "
                                 f"continues it")

@@ -29,14 +29,14 @@ std::string name_part(const CaseOverride& o) {
     return part;
 }
 
-SweepCase named(const std::string& base, std::vector<CaseOverride> overrides) {
+} // namespace
+
+SweepCase sweep_case(const std::string& base, std::vector<CaseOverride> overrides) {
     SweepCase c{base, std::move(overrides)};
     for (const CaseOverride& o : c.overrides)
         c.name += name_part(o);
     return c;
 }
-
-} // namespace
 
 SweepFactor parse_sweep_factor(const std::string& text) {
     const auto fail = [&](const std::string& why) {
@@ -66,10 +66,10 @@ std::vector<SweepCase> sweep_cases(const std::string& base_name,
                                    const std::vector<SweepFactor>& factors, SweepDesign design) {
     std::vector<SweepCase> cases;
     if (design == SweepDesign::one_at_a_time) {
-        cases.push_back(named(base_name, {}));
+        cases.push_back(sweep_case(base_name, {}));
         for (const SweepFactor& f : factors)
             for (const std::string& v : f.values)
-                cases.push_back(named(base_name, {{f.key, v}}));
+                cases.push_back(sweep_case(base_name, {{f.key, v}}));
         return cases;
     }
     // The factorial, the last factor varying fastest.
@@ -78,7 +78,7 @@ std::vector<SweepCase> sweep_cases(const std::string& base_name,
         std::vector<CaseOverride> overrides;
         for (std::size_t k = 0; k < factors.size(); ++k)
             overrides.push_back({factors[k].key, factors[k].values[index[k]]});
-        cases.push_back(named(base_name, std::move(overrides)));
+        cases.push_back(sweep_case(base_name, std::move(overrides)));
         std::size_t k = factors.size();
         while (k > 0 && ++index[k - 1] == factors[k - 1].values.size())
             index[--k] = 0;

@@ -35,6 +35,9 @@ struct SweepCase {
     std::vector<CaseOverride> overrides;
 };
 
+// One case of a study, named after the base and the values it sets.
+SweepCase sweep_case(const std::string& base_name, std::vector<CaseOverride> overrides);
+
 // The cases of the design, named after the base and the values they set.
 std::vector<SweepCase> sweep_cases(const std::string& base_name,
                                    const std::vector<SweepFactor>& factors, SweepDesign design);

@@ -1,7 +1,9 @@
 """The Python module against the program: the same case, the same run, the same files.
 
-Run by ctest (PythonApi, tier validation) with PYTHONPATH at build/python, HFDEM_BINARY
-the program and HFDEM_SOURCE_DIR the tree. A tiny mass-scaled hydrofrac case: seconds.
+Run by pytest from scripts/test.sh (`/usr/bin/python3 -m pytest tests/python`), with the
+module installed by scripts/install-python-module.sh; HFDEM_BINARY (the program) and
+HFDEM_SOURCE_DIR (the tree) default to this checkout's build/hfdem and root. A tiny
+mass-scaled hydrofrac case: seconds.
 """
 
 import json
@@ -54,6 +56,10 @@ SESSION_KEYS = ("wall_time_s", "case_file", "particle_steps_per_s")
 
 def untimed(summary):
     return {k: v for k, v in summary.items() if k not in SESSION_KEYS}
+
+
+def test_version():
+    assert hfdem.__version__ and hfdem.__version__[0].isdigit()
 
 
 class CaseAsData(unittest.TestCase):
@@ -190,6 +196,40 @@ class BuiltSpecimen(unittest.TestCase):
                                                         "after_300_steps_particles.vtp")))
 
 
+class Interrupt(unittest.TestCase):
+    def test_ctrl_c_leaves_a_resumable_checkpoint(self):
+        import signal
+        import sys
+        import time
+        # 4 ms of injection and a checkpoint every 1000 steps: long enough to be stopped.
+        text = TINY.replace("max_time_s = 0.001", "max_time_s = 0.004") + \
+            "[checkpoint]\ninterval_steps = 1000\n"
+        with tempfile.TemporaryDirectory() as tmp:
+            tmp = pathlib.Path(tmp)
+            (tmp / "case.toml").write_text(text)
+            reference = hfdem.run(tmp / "case.toml", tmp / "reference", threads=1)
+            script = ("import hfdem, sys\n"
+                      "hfdem.run(sys.argv[1], sys.argv[2], threads=1)\n")
+            child = subprocess.Popen([sys.executable, "-c", script, str(tmp / "case.toml"),
+                                      str(tmp / "stopped")], stderr=subprocess.PIPE)
+            checkpoint = tmp / "stopped" / "checkpoint.bin"
+            deadline = time.time() + 60
+            while not checkpoint.exists() and child.poll() is None and time.time() < deadline:
+                time.sleep(0.05)
+            self.assertTrue(checkpoint.exists(), "no checkpoint before the run ended")
+            child.send_signal(signal.SIGINT)
+            _, err = child.communicate(timeout=120)
+            self.assertNotEqual(child.returncode, 0)
+            self.assertIn(b"KeyboardInterrupt", err)
+            partial = json.loads((tmp / "stopped" / "summary.json").read_text())
+            self.assertTrue(partial["interrupted"])
+            resumed = hfdem.run(tmp / "case.toml", tmp / "stopped", threads=1, resume=True)
+            self.assertFalse(resumed.summary["interrupted"])
+            self.assertEqual(untimed(resumed.summary), untimed(reference.summary))
+            self.assertEqual((tmp / "stopped" / "cracks.csv").read_bytes(),
+                             (tmp / "reference" / "cracks.csv").read_bytes())
+
+
 class Sweep(unittest.TestCase):
     def test_a_factorial_through_the_batch_runner(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -202,6 +242,13 @@ class Sweep(unittest.TestCase):
                              ["case-viscosity_pa_s=0.0001", "case-viscosity_pa_s=0.01"])
             self.assertEqual([float(r["fluid.viscosity_pa_s"]) for r in rows], [1e-4, 0.01])
             self.assertTrue(all(str(r["status"]) == "finished" for r in rows))
+            # A given list of cases: one per dict; the finished one is skipped.
+            listed = hfdem.sweep(hfdem.load_case(TINY), [{"fluid.viscosity_pa_s": 0.01},
+                                                        {"fluid.viscosity_pa_s": 0.001}],
+                                 out=out, jobs=2)
+            listed = listed.to_dict("records") if hasattr(listed, "to_dict") else listed
+            self.assertEqual([str(r["case"]) for r in listed],
+                             ["case-viscosity_pa_s=0.01", "case-viscosity_pa_s=0.001"])
             # Each case ran the resolved case with its value.
             summary = json.loads((out / "case-viscosity_pa_s=0.01" / "summary.json").read_text())
             self.assertEqual(summary["inputs"]["fluid.viscosity_pa_s"], 0.01)
