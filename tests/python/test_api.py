@@ -98,6 +98,22 @@ class CaseAsData(unittest.TestCase):
 
 
 class RunAsTheProgramDoes(unittest.TestCase):
+    def test_the_quickstart_as_hfdem_run(self):
+        # The main job's case through both: the same summary (but for the session's keys)
+        # and the same crack catalogue, byte for byte.
+        quickstart = SOURCE / "examples" / "quickstart.toml"
+        with tempfile.TemporaryDirectory() as tmp:
+            tmp = pathlib.Path(tmp)
+            subprocess.run([PROGRAM, "run", str(quickstart), "--out", str(tmp / "cli"),
+                            "--threads", "2", "--quiet", "--no-plots"], check=True,
+                           stdout=subprocess.DEVNULL)
+            result = hfdem.run(quickstart, tmp / "api", threads=2)
+            cli = json.loads((tmp / "cli" / "summary.json").read_text())
+            self.assertEqual(untimed(result.summary), untimed(cli))
+            self.assertEqual((tmp / "api" / "cracks.csv").read_bytes(),
+                             (tmp / "cli" / "cracks.csv").read_bytes())
+            self.assertGreater(result.summary["cracks_tensile"], 0)
+
     def test_the_same_run_as_hfdem_run(self):
         with tempfile.TemporaryDirectory() as tmp:
             tmp = pathlib.Path(tmp)
