@@ -100,7 +100,6 @@ void ProgressLine::print(const ProgressStatus& status, double wall_s) {
     last_length_ = line.size();
     printed_ = true;
     last_wall_s_ = wall_s;
-    last_step_ = status.step;
 }
 
 void ProgressLine::message(const std::string& text) {

@@ -76,7 +76,6 @@ class ProgressLine {
     bool open_line_ = false; // a refreshed line without its newline yet
     std::size_t last_length_ = 0;
     double last_wall_s_ = 0.0;
-    std::int64_t last_step_ = 0;
     std::function<void(const ProgressStatus&)> observer_;
     double observer_interval_s_ = 1.0;
     bool observed_ = false;

@@ -46,9 +46,9 @@ struct FractureMoment {
 // The moment of `simulation` as it is now.
 FractureMoment fracture_moment_now(const Simulation& simulation, double thickness);
 
-// Whether the peak `breakdown_pressure` is confirmed as a breakdown: some later sample of
-// the borehole pressure (or `final_pressure`) below (1 - drop) x the peak. Returns the
-// largest relative fall after the peak (0 without a later sample).
+// The largest relative fall of the borehole pressure after its peak, 1 - P_min / P_peak
+// over the samples after the peak and `final_pressure` (0 without a later sample): the
+// breakdown is confirmed when it exceeds injection.breakdown_confirmation_drop.
 double fall_after_peak(const std::vector<HydrofracSample>& samples, const PeakTracker& peak,
                        double final_pressure);
 
