@@ -256,6 +256,15 @@ py::array vectors(const std::vector<hfdem::Vec2>& values, py::handle owner) {
     return view<double>(values.data(), values.size(), sizeof(hfdem::Vec2), 2, owner);
 }
 
+// The byte offset of a field in a bond record. Not offsetof: a Bond derives its springs
+// from SpringState, so it is not standard-layout; a record's own address and its field's
+// give the offset the strided view needs.
+template <class T, class Owner> std::size_t bond_field_offset(T Owner::*field) {
+    static const hfdem::Bond probe{};
+    return static_cast<std::size_t>(reinterpret_cast<const unsigned char*>(&(probe.*field)) -
+                                    reinterpret_cast<const unsigned char*>(&probe));
+}
+
 template <class T>
 py::array bond_field(const hfdem::Bonds& bonds, std::size_t offset, std::size_t columns,
                      py::handle owner) {
@@ -344,29 +353,29 @@ PYBIND11_MODULE(_hfdem, m) {
                                    const auto& s = self.cast<const BuiltSpecimen&>();
                                    return column(s.simulation->particles().mass, self);
                                })
-        .def_property_readonly("bond_pairs",
-                               [](py::object self) {
-                                   const auto& b =
-                                       self.cast<const BuiltSpecimen&>().simulation->bonds();
-                                   return bond_field<std::int32_t>(b, offsetof(Bond, i), 2, self);
-                               })
-        .def_property_readonly("bond_intact",
-                               [](py::object self) {
-                                   const auto& b =
-                                       self.cast<const BuiltSpecimen&>().simulation->bonds();
-                                   return bond_field<bool>(b, offsetof(Bond, intact), 1, self);
-                               })
+        .def_property_readonly(
+            "bond_pairs",
+            [](py::object self) {
+                const auto& b = self.cast<const BuiltSpecimen&>().simulation->bonds();
+                return bond_field<std::int32_t>(b, bond_field_offset(&Bond::i), 2, self);
+            })
+        .def_property_readonly(
+            "bond_intact",
+            [](py::object self) {
+                const auto& b = self.cast<const BuiltSpecimen&>().simulation->bonds();
+                return bond_field<bool>(b, bond_field_offset(&Bond::intact), 1, self);
+            })
         .def_property_readonly(
             "bond_normal_forces",
             [](py::object self) {
                 const auto& b = self.cast<const BuiltSpecimen&>().simulation->bonds();
-                return bond_field<double>(b, offsetof(Bond, normal_force), 1, self);
+                return bond_field<double>(b, bond_field_offset(&Bond::normal_force), 1, self);
             })
         .def_property_readonly(
             "bond_shear_forces",
             [](py::object self) {
                 const auto& b = self.cast<const BuiltSpecimen&>().simulation->bonds();
-                return bond_field<double>(b, offsetof(Bond, shear_force), 1, self);
+                return bond_field<double>(b, bond_field_offset(&Bond::shear_force), 1, self);
             })
         .def("enable_fluid", &BuiltSpecimen::enable_fluid, py::arg("injection_rate_m3_s") = 0.0)
         .def(

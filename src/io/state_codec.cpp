@@ -9,10 +9,6 @@ namespace hfdem {
 
 // The codec below writes each record field by field. A new field in one of these
 // records must be added to it (and the format version raised): these field counts
-// catch a record that grew without the codec, the sizes one whose field changed type.
-
-// The codec below writes each record field by field. A new field in one of these
-// records must be added to it (and the format version raised): these field counts
 // catch a record that grew without the codec (even by a bool that fits in padding,
 // which sizeof misses), the sizes one whose field changed type.
 static_assert(aggregate_field_count<Vec2>() == 2 && sizeof(Vec2) == 16,
@@ -23,11 +19,14 @@ static_assert(aggregate_field_count<Wall>() == 8 && sizeof(Wall) == 56,
               "Wall changed: update the checkpoint codec and version");
 static_assert(aggregate_field_count<Walls>() == 1,
               "Walls changed: update the checkpoint codec and version");
-static_assert(aggregate_field_count<Bond>() == 14 && sizeof(Bond) == 96,
+static_assert(aggregate_field_count<SpringState>() == 6 && sizeof(SpringState) == 48,
+              "SpringState changed: update the checkpoint codec and version");
+// Bond, Contact and WallContact count their SpringState base as one field.
+static_assert(aggregate_field_count<Bond>() == 9 && sizeof(Bond) == 96,
               "Bond changed: update the checkpoint codec and version");
-static_assert(aggregate_field_count<Contact>() == 10 && sizeof(Contact) == 72,
+static_assert(aggregate_field_count<Contact>() == 5 && sizeof(Contact) == 72,
               "Contact changed: update the checkpoint codec and version");
-static_assert(aggregate_field_count<WallContact>() == 8 && sizeof(WallContact) == 56,
+static_assert(aggregate_field_count<WallContact>() == 3 && sizeof(WallContact) == 56,
               "WallContact changed: update the checkpoint codec and version");
 static_assert(aggregate_field_count<Crack>() == 14 && sizeof(Crack) == 104,
               "Crack changed: update the checkpoint codec and version");
@@ -127,12 +126,23 @@ Walls get_walls(BinaryReader& r) {
     return walls;
 }
 
+// The springs every interaction carries, one codec for the three records below.
+void put_springs(BinaryWriter& w, const SpringState& s) {
+    for (double v : {s.normal_stiffness, s.shear_stiffness, s.normal_damping, s.shear_damping,
+                     s.shear_force, s.normal_force})
+        w.f64(v);
+}
+void get_springs(BinaryReader& r, SpringState& s) {
+    for (double* v : {&s.normal_stiffness, &s.shear_stiffness, &s.normal_damping, &s.shear_damping,
+                      &s.shear_force, &s.normal_force})
+        *v = r.f64();
+}
+
 void put(BinaryWriter& w, const Bond& b) {
     w.i32(b.i);
     w.i32(b.j);
-    for (double v :
-         {b.normal_stiffness, b.shear_stiffness, b.rotational_stiffness, b.normal_damping,
-          b.shear_damping, b.rest_distance, b.width, b.shear_force, b.moment, b.normal_force})
+    put_springs(w, b);
+    for (double v : {b.rotational_stiffness, b.rest_distance, b.width, b.moment})
         w.f64(v);
     w.boolean(b.intact);
     w.boolean(b.adjoining);
@@ -141,9 +151,8 @@ Bond get_bond(BinaryReader& r) {
     Bond b;
     b.i = r.i32();
     b.j = r.i32();
-    for (double* v :
-         {&b.normal_stiffness, &b.shear_stiffness, &b.rotational_stiffness, &b.normal_damping,
-          &b.shear_damping, &b.rest_distance, &b.width, &b.shear_force, &b.moment, &b.normal_force})
+    get_springs(r, b);
+    for (double* v : {&b.rotational_stiffness, &b.rest_distance, &b.width, &b.moment})
         *v = r.f64();
     b.intact = r.boolean();
     b.adjoining = r.boolean();
@@ -153,18 +162,16 @@ Bond get_bond(BinaryReader& r) {
 void put(BinaryWriter& w, const Contact& c) {
     w.i32(c.i);
     w.i32(c.j);
-    for (double v : {c.normal_stiffness, c.shear_stiffness, c.normal_damping, c.shear_damping,
-                     c.width, c.shear_force, c.normal_force})
-        w.f64(v);
+    put_springs(w, c);
+    w.f64(c.width);
     w.boolean(c.adjoining);
 }
 Contact get_contact(BinaryReader& r) {
     Contact c;
     c.i = r.i32();
     c.j = r.i32();
-    for (double* v : {&c.normal_stiffness, &c.shear_stiffness, &c.normal_damping, &c.shear_damping,
-                      &c.width, &c.shear_force, &c.normal_force})
-        *v = r.f64();
+    get_springs(r, c);
+    c.width = r.f64();
     c.adjoining = r.boolean();
     return c;
 }
@@ -172,17 +179,13 @@ Contact get_contact(BinaryReader& r) {
 void put(BinaryWriter& w, const WallContact& c) {
     w.i32(c.particle);
     w.u8(static_cast<std::uint8_t>(c.side));
-    for (double v : {c.normal_stiffness, c.shear_stiffness, c.normal_damping, c.shear_damping,
-                     c.shear_force, c.normal_force})
-        w.f64(v);
+    put_springs(w, c);
 }
 WallContact get_wall_contact(BinaryReader& r) {
     WallContact c;
     c.particle = r.i32();
     c.side = r.enumeration<WallSide>(4, "wall side");
-    for (double* v : {&c.normal_stiffness, &c.shear_stiffness, &c.normal_damping, &c.shear_damping,
-                      &c.shear_force, &c.normal_force})
-        *v = r.f64();
+    get_springs(r, c);
     return c;
 }
 

@@ -2,6 +2,7 @@
 
 #include "mechanics/dashpot_sweep.hpp"
 #include "mechanics/pair_force.hpp"
+#include "mechanics/stable_time_step.hpp"
 #include "model/bonds.hpp"
 #include "model/material.hpp"
 
@@ -31,6 +32,23 @@ Bond make_bond(int i, int j, double distance, const PairSprings& springs);
 // (E13) go into *deferred_dashpots, for the pairwise-implicit sweep (dashpot_sweep.hpp).
 PairForce evaluate_bond(Bond& bond, const PairKinematics& k, double dt,
                         DashpotLink* deferred_dashpots = nullptr);
+
+// The bond's springs and dashpots as the time-step estimate sees them: the shear
+// force's levers d/2 (at the rest distance), the rotational spring only while intact
+// (a broken bond is the pair's contact). `normal` points from i to j.
+inline CouplingStiffness time_step_coupling(const Bond& bond, Vec2 normal) {
+    const double half = 0.5 * bond.rest_distance;
+    return {bond.i,
+            bond.j,
+            bond.normal_stiffness,
+            bond.shear_stiffness,
+            bond.intact ? bond.rotational_stiffness : 0.0,
+            bond.normal_damping,
+            bond.shear_damping,
+            half,
+            half,
+            normal};
+}
 
 // Stresses on the bond's cross-section (E8), spring forces only.
 struct BondStress {

@@ -15,7 +15,7 @@ struct ContactForces {
 
 // With `deferred` the dashpots are left out and their damping constants (those acting in
 // this state) written to deferred->normal_damping / shear_damping / normal_force_floor.
-ContactForces frictional_forces(ContactSpringState& c, double overlap, double normal_velocity,
+ContactForces frictional_forces(SpringState& c, double overlap, double normal_velocity,
                                 double shear_velocity, double friction, double dt,
                                 DashpotLink* deferred) {
     c.normal_force = c.normal_stiffness * overlap;
@@ -43,7 +43,7 @@ ContactForces frictional_forces(ContactSpringState& c, double overlap, double no
 }
 } // namespace
 
-PairForce evaluate_contact(ContactSpringState c, const PairKinematics& k, double radius_i,
+PairForce evaluate_contact(SpringState& c, const PairKinematics& k, double radius_i,
                            double radius_j, double friction, double dt,
                            DashpotLink* deferred_dashpots) {
     const double overlap = radius_i + radius_j - k.distance;
@@ -71,9 +71,9 @@ PairForce evaluate_contact(ContactSpringState c, const PairKinematics& k, double
     return out;
 }
 
-PairForce evaluate_wall_contact(ContactSpringState c, double overlap, Vec2 normal,
-                                Vec2 relative_velocity, double spin, double radius, double friction,
-                                double dt, DashpotLink* deferred_dashpots) {
+PairForce evaluate_wall_contact(SpringState& c, double overlap, Vec2 normal, Vec2 relative_velocity,
+                                double spin, double radius, double friction, double dt,
+                                DashpotLink* deferred_dashpots) {
     if (overlap <= 0.0) {
         c.shear_force = 0.0;
         c.normal_force = 0.0;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "core/vec2.hpp"
+#include "model/spring_state.hpp"
 
 #include <array>
 #include <cstdint>
@@ -41,16 +42,11 @@ Vec2 inward_normal(WallSide side);
 // Signed distance from the wall to point p, positive on the specimen side.
 double distance_from_wall(WallSide side, const Wall& wall, Vec2 p);
 
-// A particle near a wall, with the wall contact's shear history.
-struct WallContact {
+// A particle near a wall, with the wall contact's springs and shear history
+// (mechanics/wall_law.hpp).
+struct WallContact : SpringState {
     std::int32_t particle = 0;
     WallSide side = WallSide::left;
-    double normal_stiffness = 0.0;
-    double shear_stiffness = 0.0;
-    double normal_damping = 0.0;
-    double shear_damping = 0.0;
-    double shear_force = 0.0;
-    double normal_force = 0.0; // spring normal force of the last evaluation
 };
 
 using WallContacts = std::vector<WallContact>;

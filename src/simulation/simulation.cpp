@@ -5,6 +5,8 @@
 #include "mechanics/contact_law.hpp"
 #include "mechanics/spectral_time_step.hpp"
 #include "mechanics/stable_time_step.hpp"
+#include "mechanics/wall_law.hpp"
+#include "simulation/pair_laws.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -26,23 +28,6 @@ template <class T> void reserve_with_headroom(std::vector<T>& list, std::size_t 
 
 double wall_sign(WallSide side) {
     return (side == WallSide::left || side == WallSide::bottom) ? 1.0 : -1.0;
-}
-
-// Springs of a particle against a wall: the mirror half-bond of section 4,
-// L = r, D = 2r, k_n = E* (2 r t) / r, k_s = alpha k_n, m_ij = 2 m_i.
-WallContact make_wall_contact(int particle, WallSide side, double mass,
-                              const MechanicsParameters& p) {
-    const double e_star =
-        1.0 / ((1.0 - p.rock.poisson_ratio * p.rock.poisson_ratio) / p.rock.young_modulus +
-               (1.0 - p.wall.poisson_ratio * p.wall.poisson_ratio) / p.wall.young_modulus);
-    WallContact c;
-    c.particle = particle;
-    c.side = side;
-    c.normal_stiffness = 2.0 * e_star * p.rock.thickness;
-    c.shear_stiffness = p.rock.stiffness_ratio * c.normal_stiffness;
-    c.normal_damping = p.damping.beta * 2.0 * std::sqrt(2.0 * mass * c.normal_stiffness);
-    c.shear_damping = c.normal_damping * std::sqrt(p.rock.stiffness_ratio);
-    return c;
 }
 } // namespace
 
@@ -106,23 +91,16 @@ double Simulation::stable_time_step() {
         const double length = norm(delta);
         return length > 0.0 ? (1.0 / length) * delta : Vec2{1.0, 0.0};
     };
-    for (const auto& b : bonds_) {
-        const double half = 0.5 * b.rest_distance;
-        couplings.push_back({b.i, b.j, b.normal_stiffness, b.shear_stiffness,
-                             b.intact ? b.rotational_stiffness : 0.0, b.normal_damping,
-                             b.shear_damping, half, half, normal_between(b.i, b.j)});
-    }
-    // Candidate contacts are counted as if touching: the step must hold when they close.
+    // Each law says what its records couple (mechanics/*_law.hpp).
+    for (const auto& b : bonds_)
+        couplings.push_back(time_step_coupling(b, normal_between(b.i, b.j)));
     for (const auto& c : contacts_)
-        couplings.push_back({c.i, c.j, c.normal_stiffness, c.shear_stiffness, 0.0, c.normal_damping,
-                             c.shear_damping, particles_.radius[static_cast<std::size_t>(c.i)],
-                             particles_.radius[static_cast<std::size_t>(c.j)],
-                             normal_between(c.i, c.j)});
+        couplings.push_back(time_step_coupling(c, particles_.radius[static_cast<std::size_t>(c.i)],
+                                               particles_.radius[static_cast<std::size_t>(c.j)],
+                                               normal_between(c.i, c.j)));
     for (const auto& w : wall_contacts_)
-        couplings.push_back({w.particle, -1, w.normal_stiffness, w.shear_stiffness, 0.0,
-                             w.normal_damping, w.shear_damping,
-                             particles_.radius[static_cast<std::size_t>(w.particle)], 0.0,
-                             inward_normal(w.side)});
+        couplings.push_back(
+            time_step_coupling(w, particles_.radius[static_cast<std::size_t>(w.particle)]));
     stable_time_step_estimate_ =
         hfdem::stable_time_step(particles_, couplings, parameters_.damping.scheme);
     if (parameters_.step_estimate == TimeStepEstimate::spectral) {
@@ -293,8 +271,9 @@ void Simulation::rebuild_neighbours() {
                 wall_contacts_.push_back(previous_walls[old_wall]);
                 continue;
             }
-            wall_contacts_.push_back(
-                make_wall_contact(static_cast<int>(p), side, particles_.mass[p], parameters_));
+            wall_contacts_.push_back(make_wall_contact(static_cast<int>(p), side,
+                                                       particles_.mass[p], parameters_.rock,
+                                                       parameters_.wall, parameters_.damping));
         }
     }
     reserve_with_headroom(wall_contact_forces_, wall_contacts_.size());
@@ -358,88 +337,32 @@ void Simulation::update_integration_gains() {
     integration_gains_stale_ = false;
 }
 
+PairLoopParticles Simulation::pair_loop_particles() const {
+    return {particles_.position.data(), particles_.velocity.data(), particles_.spin.data(),
+            particles_.radius.data()};
+}
+
 void Simulation::compute_bond_forces() {
     const auto thread_count = static_cast<std::size_t>(omp_get_max_threads());
     if (broken_by_thread_.size() != thread_count)
         broken_by_thread_.assign(thread_count, {});
-    const BondStrength strength{parameters_.rock.tensile_strength, parameters_.rock.shear_strength};
-    const double t = parameters_.rock.thickness;
-    const double friction = parameters_.rock.friction;
-    const auto count = static_cast<std::int64_t>(bonds_.size());
-    const double dt = dt_;
-    // The arrays as restrict pointers: the bond records and forces written in the loop
-    // alias none of the particle state it reads, so their addresses stay in registers.
-    const Vec2* __restrict position = particles_.position.data();
-    const Vec2* __restrict velocity = particles_.velocity.data();
-    const double* __restrict spin = particles_.spin.data();
-    const double* __restrict radius = particles_.radius.data();
-    Bond* __restrict bonds = bonds_.data();
-    PairForce* __restrict forces = bond_forces_.data();
+    const BondPairLaw law{{parameters_.rock.tensile_strength, parameters_.rock.shear_strength},
+                          parameters_.rock.thickness,
+                          parameters_.rock.friction,
+                          dt_};
     // The pairwise-implicit scheme defers the dashpots to the sweep (null otherwise).
-    DashpotLink* __restrict dashpots =
-        parameters_.damping.scheme == DashpotScheme::pairwise_implicit ? bond_dashpots_.data()
-                                                                       : nullptr;
-#pragma omp parallel if (count >= parameters_.parallel_min_items)
-    {
-        auto& broken = broken_by_thread_[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-        for (std::int64_t k = 0; k < count; ++k) {
-            Bond& bond = bonds[k];
-            const auto i = static_cast<std::size_t>(bond.i), j = static_cast<std::size_t>(bond.j);
-            const PairKinematics kin = pair_kinematics(position[i], position[j], velocity[i],
-                                                       velocity[j], spin[i], spin[j]);
-            PairForce& out = forces[k];
-            DashpotLink* link = dashpots != nullptr ? dashpots + k : nullptr;
-            if (!bond.intact) {
-                // A broken bond is an unbonded frictional contact of the same pair.
-                out = evaluate_contact({bond.normal_stiffness, bond.shear_stiffness,
-                                        bond.normal_damping, bond.shear_damping, bond.shear_force,
-                                        bond.normal_force},
-                                       kin, radius[i], radius[j], friction, dt, link);
-                continue;
-            }
-            out = evaluate_bond(bond, kin, dt, link);
-            if (failure_criterion(bond.normal_force, bond.shear_force, bond_area(bond, t),
-                                  strength)) {
-                // Broken at this evaluation: no force this step, the record keeps the
-                // spring forces at failure for the crack catalogue.
-                bond.intact = false;
-                out = PairForce{};
-                if (link != nullptr)
-                    *link = DashpotLink{};
-                broken.push_back(static_cast<std::int32_t>(k));
-            }
-        }
-    }
+    const bool deferred = parameters_.damping.scheme == DashpotScheme::pairwise_implicit;
+    evaluate_pairs(law, pair_loop_particles(), std::span<Bond>(bonds_), bond_forces_.data(),
+                   deferred ? bond_dashpots_.data() : nullptr, &broken_by_thread_,
+                   parameters_.parallel_min_items);
 }
 
 void Simulation::compute_contact_forces() {
-    const double friction = parameters_.rock.friction;
-    const auto count = static_cast<std::int64_t>(contacts_.size());
-    const Particles& P = particles_;
+    const ContactPairLaw law{parameters_.rock.friction, dt_};
     const bool deferred = parameters_.damping.scheme == DashpotScheme::pairwise_implicit;
-#pragma omp parallel for schedule(static) if (count >= parameters_.parallel_min_items)
-    for (std::int64_t k = 0; k < count; ++k) {
-        Contact& c = contacts_[static_cast<std::size_t>(k)];
-        DashpotLink* link = deferred ? &contact_dashpots_[static_cast<std::size_t>(k)] : nullptr;
-        const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
-        const Vec2 delta = P.position[j] - P.position[i];
-        const double reach = P.radius[i] + P.radius[j];
-        if (norm_squared(delta) >= reach * reach) {
-            c.shear_force = 0.0;
-            c.normal_force = 0.0;
-            contact_forces_[static_cast<std::size_t>(k)] = PairForce{};
-            if (link != nullptr)
-                *link = DashpotLink{};
-            continue;
-        }
-        const PairKinematics kin = pair_kinematics(P.position[i], P.position[j], P.velocity[i],
-                                                   P.velocity[j], P.spin[i], P.spin[j]);
-        contact_forces_[static_cast<std::size_t>(k)] =
-            evaluate_contact({c.normal_stiffness, c.shear_stiffness, c.normal_damping,
-                              c.shear_damping, c.shear_force, c.normal_force},
-                             kin, P.radius[i], P.radius[j], friction, dt_, link);
-    }
+    evaluate_pairs(law, pair_loop_particles(), std::span<Contact>(contacts_),
+                   contact_forces_.data(), deferred ? contact_dashpots_.data() : nullptr, nullptr,
+                   parameters_.parallel_min_items);
 }
 
 void Simulation::compute_wall_forces() {
@@ -458,9 +381,7 @@ void Simulation::compute_wall_forces() {
             particles_.radius[p] - distance_from_wall(c.side, wall, particles_.position[p]);
         const Vec2 wall_velocity = wall.inward_velocity * normal;
         const PairForce f = evaluate_wall_contact(
-            {c.normal_stiffness, c.shear_stiffness, c.normal_damping, c.shear_damping,
-             c.shear_force, c.normal_force},
-            overlap, normal, particles_.velocity[p] - wall_velocity, particles_.spin[p],
+            c, overlap, normal, particles_.velocity[p] - wall_velocity, particles_.spin[p],
             particles_.radius[p], friction, dt_, deferred ? &wall_dashpots_[k] : nullptr);
         wall_contact_forces_[k] = f;
         wall.normal_force += dot(f.force_on_j, normal);

@@ -6,6 +6,7 @@
 #include "mechanics/incidence.hpp"
 #include "mechanics/neighbour_grid.hpp"
 #include "mechanics/pair_force.hpp"
+#include "mechanics/pair_loop.hpp"
 #include "mechanics/servo.hpp"
 #include "mechanics/stable_time_step.hpp"
 #include "model/bonds.hpp"
@@ -148,6 +149,7 @@ class Simulation {
   private:
     // The stages of one step, in order.
     void update_neighbours_if_needed();
+    PairLoopParticles pair_loop_particles() const;
     void compute_bond_forces();
     void compute_contact_forces();
     void compute_wall_forces();

@@ -258,21 +258,20 @@ TEST(ForceLawRegression, ContactLaw) {
         damping.beta = c.beta;
         // The contact's springs as Simulation gives a new contact: those of the pair.
         const PairSprings springs = pair_springs(c.radius_i, c.radius_j, mi, mj, rock, damping);
-        double shear = c.shear_force_prior, normal = 0.0;
+        SpringState contact{springs.normal_stiffness, springs.shear_stiffness,
+                            springs.normal_damping,   springs.shear_damping,
+                            c.shear_force_prior,      0.0};
         const PairKinematics k =
             pair_kinematics(xi, xj, c.velocity_i, c.velocity_j, c.spin_i, c.spin_j);
-        const PairForce f =
-            evaluate_contact({springs.normal_stiffness, springs.shear_stiffness,
-                              springs.normal_damping, springs.shear_damping, shear, normal},
-                             k, c.radius_i, c.radius_j, friction, dt);
+        const PairForce f = evaluate_contact(contact, k, c.radius_i, c.radius_j, friction, dt);
         Json inputs = pair_inputs(c, xi, xj);
         inputs["mass_i"] = number(mi);
         inputs["mass_j"] = number(mj);
         inputs["friction"] = number(friction);
         Json outputs = {{"springs", springs_json(springs)}, {"kinematics", kinematics_json(k)}};
         outputs.update(pair_force_json(f));
-        outputs["contact_after"] = {{"normal_force", number(normal)},
-                                    {"shear_force", number(shear)}};
+        outputs["contact_after"] = {{"normal_force", number(contact.normal_force)},
+                                    {"shear_force", number(contact.shear_force)}};
         cases.push_back({{"name", c.name},
                          {"description", c.description},
                          {"inputs", inputs},
@@ -378,10 +377,9 @@ TEST(ForceLawRegression, WallLaw) {
         const double mass = disk_mass(c.radius, rock.density, rock.thickness);
         const double cn = c.beta * 2.0 * std::sqrt(2.0 * mass * kn);
         const double cs = cn * std::sqrt(rock.stiffness_ratio);
-        double shear = c.shear_force_prior, normal = 0.0;
-        const PairForce f =
-            evaluate_wall_contact({kn, ks, cn, cs, shear, normal}, c.overlap, c.normal,
-                                  c.relative_velocity, c.spin, c.radius, c.friction, dt);
+        SpringState contact{kn, ks, cn, cs, c.shear_force_prior, 0.0};
+        const PairForce f = evaluate_wall_contact(contact, c.overlap, c.normal, c.relative_velocity,
+                                                  c.spin, c.radius, c.friction, dt);
         const Json inputs = {{"radius", number(c.radius)},
                              {"mass", number(mass)},
                              {"overlap", number(c.overlap)},
@@ -396,10 +394,11 @@ TEST(ForceLawRegression, WallLaw) {
                              {"shear_damping", number(cs)},
                              {"shear_force_prior", number(c.shear_force_prior)},
                              {"dt", number(dt)}};
-        const Json outputs = {
-            {"force_on_particle", vec(f.force_on_j)},
-            {"moment_on_particle", number(f.moment_j)},
-            {"contact_after", {{"normal_force", number(normal)}, {"shear_force", number(shear)}}}};
+        const Json outputs = {{"force_on_particle", vec(f.force_on_j)},
+                              {"moment_on_particle", number(f.moment_j)},
+                              {"contact_after",
+                               {{"normal_force", number(contact.normal_force)},
+                                {"shear_force", number(contact.shear_force)}}}};
         cases.push_back({{"name", c.name},
                          {"description", c.description},
                          {"inputs", inputs},

@@ -581,7 +581,7 @@ TEST(SimulationState, InconsistentStatesAreRefusedAndLeaveTheSimulationAsItWas) 
     s.contact_forces.push_back({});
     refused(s, "not sorted");
     s = good;
-    s.contacts.insert(s.contacts.begin(), Contact{good.bonds[0].i, good.bonds[0].j});
+    s.contacts.insert(s.contacts.begin(), Contact{{}, good.bonds[0].i, good.bonds[0].j});
     s.contact_forces.push_back({});
     refused(s, "bonded pair");
     s = good;

@@ -51,26 +51,28 @@ TEST(ContactLaw, NormalForceIsKnTimesOverlapAndPushesApart) {
     const Vec2 n{0.6, 0.8};
     const Vec2 xi{1e-3, 2e-3};
     const Vec2 xj = xi + (ri + rj - 2e-6) * n;
-    double shear = 0.0, normal = 0.0;
+    SpringState springs{kn, ks, 0.0, 0.0, 0.0, 0.0};
     const PairForce f =
-        evaluate_contact({kn, ks, 0.0, 0.0, shear, normal},
-                         pair_kinematics(xi, xj, {}, {}, 0.0, 0.0), ri, rj, 0.5, 1e-9);
-    EXPECT_NEAR(normal, 99000.0, 1e-8 * 99000.0);
+        evaluate_contact(springs, pair_kinematics(xi, xj, {}, {}, 0.0, 0.0), ri, rj, 0.5, 1e-9);
+    EXPECT_NEAR(springs.normal_force, 99000.0, 1e-8 * 99000.0);
     EXPECT_NEAR(f.force_on_j.x, 99000.0 * 0.6, 1e-8 * 99000.0);
     EXPECT_NEAR(f.force_on_j.y, 99000.0 * 0.8, 1e-8 * 99000.0);
     EXPECT_EQ(f.moment_i, 0.0);
     EXPECT_EQ(f.moment_j, 0.0);
-    EXPECT_EQ(shear, 0.0);
+    EXPECT_EQ(springs.shear_force, 0.0);
 }
 
 TEST(ContactLaw, NoTensionAndNoForceApart) {
     // Spring k_n delta = 99000 N, dashpot C_n v_n with C_n = 1e5 N s/m.
     const Vec2 n{1.0, 0.0};
     const double delta = 2e-6, cn = 1e5;
+    SpringState springs{kn, ks, cn, 0.0, 0.0, 0.0};
     const auto normal_force_at = [&](double vn, double overlap, double& shear) {
-        double normal = 0.0;
+        springs.shear_force = shear;
         const PairKinematics k{n, ri + rj - overlap, vn, 0.0, 0.0, 0.0};
-        return evaluate_contact({kn, ks, cn, 0.0, shear, normal}, k, ri, rj, 0.5, 1e-9);
+        const PairForce f = evaluate_contact(springs, k, ri, rj, 0.5, 1e-9);
+        shear = springs.shear_force;
+        return f;
     };
     double shear = 0.0;
     // Separating at v_n = k_n delta / (2 C_n) = 0.495 m/s: 99000 - 49500 = 49500 N.
@@ -130,12 +132,11 @@ TEST(ContactLaw, ShearUsesContactPointLevers) {
     // moments l_i F_s and l_j F_s, force on j = F_n n - F_s s with F_n = 99000 N.
     const Vec2 n{0.6, 0.8}, s = perp(n);
     const Vec2 xi{0.0, 0.0}, xj = (ri + rj - 2e-6) * n;
-    double shear = 0.0, normal = 0.0;
+    SpringState springs{kn, ks, 0.0, 0.0, 0.0, 0.0};
     const PairForce f =
-        evaluate_contact({kn, ks, 0.0, 0.0, shear, normal},
-                         pair_kinematics(xi, xj, {}, {}, 10.0, -30.0), ri, rj, 0.5, 1e-9);
+        evaluate_contact(springs, pair_kinematics(xi, xj, {}, {}, 10.0, -30.0), ri, rj, 0.5, 1e-9);
     const double fs = 2.1774555;
-    EXPECT_NEAR(shear, fs, 1e-9);
+    EXPECT_NEAR(springs.shear_force, fs, 1e-9);
     EXPECT_NEAR(f.moment_i, 0.999e-3 * fs, 1e-12); // 2.1752780e-3 N m
     EXPECT_NEAR(f.moment_j, 2.999e-3 * fs, 1e-12); // 6.5301890e-3 N m
     EXPECT_NEAR(dot(f.force_on_j, s), -fs, 1e-8);
@@ -155,18 +156,16 @@ TEST(ContactLaw, CoulombSlidingAboveMuFnStickingBelow) {
     const double limit = 0.5 * kn * 1e-6;
     const double dt = 1e-8;
     const auto push = [&](double applied, int steps, double& velocity, double& max_spring) {
-        double shear = 0.0, normal = 0.0;
+        SpringState contact{springs.normal_stiffness, springs.shear_stiffness,
+                            springs.normal_damping, springs.shear_damping};
         velocity = 0.0;
         max_spring = 0.0;
         double last_force = 0.0;
         for (int step = 0; step < steps; ++step) {
             const PairKinematics k{{1.0, 0.0}, ri + rj - 1e-6, 0.0, velocity, 0.0, 0.0};
-            const PairForce f =
-                evaluate_contact({springs.normal_stiffness, springs.shear_stiffness,
-                                  springs.normal_damping, springs.shear_damping, shear, normal},
-                                 k, ri, rj, 0.5, dt);
+            const PairForce f = evaluate_contact(contact, k, ri, rj, 0.5, dt);
             last_force = f.force_on_j.y; // s = (0, 1)
-            max_spring = std::max(max_spring, std::abs(shear));
+            max_spring = std::max(max_spring, std::abs(contact.shear_force));
             velocity += dt * (applied + last_force) / mj;
         }
         return last_force;
@@ -215,41 +214,37 @@ TEST(ContactLaw, WallLawForcesAndLevers) {
     // F_n = k_n,wall 1e-7 = 10664.08 N upwards on the particle.
     const Vec2 normal{0.0, 1.0}, s = perp(normal);
     const double r = 1e-3, overlap = 1e-7, dt = 1e-9, ksw = 0.55 * kn_wall;
-    double shear = 0.0, fn = 0.0;
-    PairForce f = evaluate_wall_contact({kn_wall, ksw, 0.0, 0.0, shear, fn}, overlap, normal, {},
-                                        0.0, r, 0.3, dt);
+    SpringState springs{kn_wall, ksw, 0.0, 0.0, 0.0, 0.0};
+    PairForce f = evaluate_wall_contact(springs, overlap, normal, {}, 0.0, r, 0.3, dt);
     EXPECT_NEAR(f.force_on_j.y, 10664.08, 1e-3);
     EXPECT_EQ(f.force_on_j.x, 0.0);
     // Spin w = 100 rad/s: the contact point sits at lever r - delta = 0.9999e-3 m below the
     // centre and slides at v_s = -lever w = -0.09999 m/s, F_s = k_s v_s dt
     // = 0.55 * 1.066408e11 * -0.09999e-9 = -5.86466 N; force on the particle -F_s s, moment
     // lever F_s (friction opposes the spin).
-    shear = 0.0;
-    f = evaluate_wall_contact({kn_wall, ksw, 0.0, 0.0, shear, fn}, overlap, normal, {}, 100.0, r,
-                              0.3, dt);
+    springs.shear_force = 0.0;
+    f = evaluate_wall_contact(springs, overlap, normal, {}, 100.0, r, 0.3, dt);
     const double fs = -ksw * 0.9999e-3 * 100.0 * dt;
     EXPECT_NEAR(fs, -5.86466, 1e-5);
-    EXPECT_NEAR(shear, fs, 1e-12);
+    EXPECT_NEAR(springs.shear_force, fs, 1e-12);
     EXPECT_NEAR(dot(f.force_on_j, s), -fs, 1e-12);
     EXPECT_NEAR(f.moment_j, 0.9999e-3 * fs, 1e-14);
     EXPECT_LT(f.moment_j * 100.0, 0.0);
     // Friction limit mu_w F_n = 0.3 * 10664.08 = 3199.224 N: a large slide clamps there.
-    shear = 0.0;
-    f = evaluate_wall_contact({kn_wall, ksw, 0.0, 0.0, shear, fn}, overlap, normal, {5e3, 0.0}, 0.0,
-                              r, 0.3, dt);
-    EXPECT_NEAR(std::abs(shear), 3199.224, 1e-3);
+    springs.shear_force = 0.0;
+    f = evaluate_wall_contact(springs, overlap, normal, {5e3, 0.0}, 0.0, r, 0.3, dt);
+    EXPECT_NEAR(std::abs(springs.shear_force), 3199.224, 1e-3);
     EXPECT_NEAR(std::abs(f.force_on_j.x), 3199.224, 1e-3);
     // Frictionless wall (mu_w = 0, the reference cases): no tangential force at all.
-    shear = 0.0;
-    f = evaluate_wall_contact({kn_wall, ksw, 0.0, 0.0, shear, fn}, overlap, normal, {1.0, 0.0},
-                              50.0, r, 0.0, dt);
+    springs.shear_force = 0.0;
+    f = evaluate_wall_contact(springs, overlap, normal, {1.0, 0.0}, 50.0, r, 0.0, dt);
     EXPECT_EQ(f.force_on_j.x, 0.0);
     EXPECT_EQ(f.moment_j, 0.0);
     // No tension: moving away from the wall fast (dashpot 1e5 N s/m at 1 m/s against
     // 10664 N of spring) gives zero, not a pull.
-    shear = 0.0;
-    f = evaluate_wall_contact({kn_wall, ksw, 1e5, 0.0, shear, fn}, overlap, normal, {0.0, 1.0}, 0.0,
-                              r, 0.3, dt);
+    springs.shear_force = 0.0;
+    springs.normal_damping = 1e5;
+    f = evaluate_wall_contact(springs, overlap, normal, {0.0, 1.0}, 0.0, r, 0.3, dt);
     EXPECT_EQ(f.force_on_j.y, 0.0);
 }
 
