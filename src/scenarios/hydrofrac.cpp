@@ -333,16 +333,23 @@ ScenarioResult run_hydrofrac(const CaseConfig& config, const RunOptions& options
     // a resumed run takes them again at its end.
     HydrofracRecorder report = std::move(rec);
     const RunFiles report_files{config, options, report};
+    // The peak's row joins the time series: the samples are an output interval apart, and
+    // the pressure curve should go through the breakdown the summary reports.
+    const bool walls = confinement_walls(config)[0];
     FractureMoment breakdown;
     if (report.peak.step == sim.step_count()) {
         report_files.snapshot(sim, "breakdown");
         breakdown = fracture_moment_now(sim, config.rock.thickness);
+        add_sample_in_step_order(report.samples, take_sample(sim, walls, report.counts));
     } else {
         const auto at_peak =
             replay_to(config, report.peak_in_interval ? report.interval_state : report.peak_state,
                       report.peak.step);
         report_files.snapshot(*at_peak, "breakdown");
         breakdown = fracture_moment_now(*at_peak, config.rock.thickness);
+        CrackCounts counts_at_peak;
+        counts_at_peak.observe(at_peak->cracks());
+        add_sample_in_step_order(report.samples, take_sample(*at_peak, walls, counts_at_peak));
     }
     report_files.snapshot(sim, "final");
     end.wall_seconds = session.total_wall_seconds();

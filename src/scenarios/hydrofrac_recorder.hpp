@@ -57,7 +57,8 @@ struct HydrofracRecorder {
     double saturated_area_before = 0.0; // m^2
 
     // The injection so far.
-    std::vector<HydrofracSample> samples; // one per output interval, the first at its start
+    // One per output interval, the first at its start (the report adds the peak's row).
+    std::vector<HydrofracSample> samples;
     PeakTracker peak;                     // of the borehole pressure
     CrackCounts counts;
     FirstCrack first_crack;

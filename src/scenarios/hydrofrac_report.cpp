@@ -31,6 +31,15 @@ std::string hydrofrac_timeseries_csv(const std::vector<HydrofracSample>& samples
     return csv;
 }
 
+void add_sample_in_step_order(std::vector<HydrofracSample>& samples,
+                              const HydrofracSample& sample) {
+    const auto at =
+        std::lower_bound(samples.begin(), samples.end(), sample.step,
+                         [](const HydrofracSample& s, std::int64_t step) { return s.step < step; });
+    if (at == samples.end() || at->step != sample.step)
+        samples.insert(at, sample);
+}
+
 std::optional<double> fracture_azimuth(const CrackCatalogue& cracks) {
     if (cracks.size() < 2)
         return std::nullopt;

@@ -19,6 +19,11 @@ namespace hfdem {
 std::string hydrofrac_timeseries_csv(const std::vector<HydrofracSample>& samples,
                                      double injection_time);
 
+// `sample` added to `samples` (in step order) at its step, unless a sample of that step
+// is there already: the row of the breakdown step, so that the pressure curve of
+// timeseries.csv goes through the peak that summary.json reports.
+void add_sample_in_step_order(std::vector<HydrofracSample>& samples, const HydrofracSample& sample);
+
 // The principal axis of the covariance of the crack positions, degrees from +x in
 // [0, 180); nullopt for fewer than two cracks.
 std::optional<double> fracture_azimuth(const CrackCatalogue& cracks);

@@ -211,6 +211,21 @@ TEST(HydrofracScenario, TinySpecimenFracturesFromTheBoreholeAndReportsConsistent
         EXPECT_LT(std::abs(series.number(k, "fluid_balance_relative_error")), 1e-9);
     }
     EXPECT_GE(breakdown, sampled_peak * (1.0 - 1e-8));
+    // The row of the breakdown step is there (between the output intervals' rows, in step
+    // order): the pressure curve goes through the peak.
+    std::size_t peak_rows = 0;
+    for (std::size_t k = 0; k < series.rows.size(); ++k) {
+        if (k > 0) {
+            EXPECT_LT(series.number(k - 1, "step"), series.number(k, "step")) << k;
+        }
+        if (series.number(k, "step") == s["breakdown_step"].get<double>()) {
+            ++peak_rows;
+            EXPECT_NEAR(series.number(k, "borehole_pressure_mpa"), breakdown, 1e-8 * breakdown);
+            EXPECT_NEAR(series.number(k, "time_s"), s["breakdown_time_s"].get<double>(),
+                        1e-8 * s["breakdown_time_s"].get<double>());
+        }
+    }
+    EXPECT_EQ(peak_rows, 1u);
     const std::size_t last = series.rows.size() - 1;
     EXPECT_EQ(series.number(last, "cracks_tensile"), static_cast<double>(tensile));
     EXPECT_EQ(series.number(last, "cracks_shear"), static_cast<double>(shear));
