@@ -56,10 +56,10 @@ struct HydrofracRecorder {
     std::int32_t kirsch_values = 0;
     double saturated_area_before = 0.0; // m^2
 
-    // The injection so far.
-    // One per output interval, the first at its start (the report adds the peak's row).
+    // The injection so far. The samples: one per output interval, the first at its start
+    // (the report adds the row of the peak's step).
     std::vector<HydrofracSample> samples;
-    PeakTracker peak;                     // of the borehole pressure
+    PeakTracker peak; // of the borehole pressure
     CrackCounts counts;
     FirstCrack first_crack;
     double initiation_saturated_area = 0.0; // m^2, once first_crack has fired
