@@ -35,9 +35,9 @@ constexpr int exit_checkpoint_refused = 4;
 
 // The figures at the end of a run: the report is written already, so a failure here is
 // a warning and changes neither the report nor the exit code.
-void make_run_figures(const std::string& out_dir, bool quiet) {
+void make_run_figures(const std::string& out_dir, const hfdem::PlotOptions& options) {
     try {
-        hfdem::make_figures(out_dir, quiet);
+        hfdem::make_figures(out_dir, options);
     } catch (const std::exception& e) {
         std::cerr << "hfdem: warning: figures not made: " << e.what() << "; the report in "
                   << out_dir << " is complete (retry with: hfdem plot " << out_dir << ")\n";
@@ -65,7 +65,7 @@ std::string set_arguments(const std::vector<std::string>& sets) {
 
 int command_run(const std::string& case_file, const std::vector<std::string>& sets,
                 const std::string& out_dir, int threads, bool quiet, bool overwrite, bool resume,
-                bool plots) {
+                bool plots, const hfdem::PlotOptions& plot_options) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file, case_overrides(sets));
     hfdem::CaseRunRequest request;
     request.out_dir = out_dir;
@@ -85,15 +85,28 @@ int command_run(const std::string& case_file, const std::vector<std::string>& se
     if (!quiet)
         std::cerr << "wrote " << out_dir << "/summary.json\n";
     if (plots)
-        make_run_figures(out_dir, quiet);
+        make_run_figures(out_dir, plot_options);
     std::cout << result.summary.dump(2) << "\n";
     return 0;
 }
 
-int command_plot(const std::string& run_dir, bool quiet) {
-    hfdem::make_figures(run_dir, quiet);
+int command_plot(const std::string& run_dir, const hfdem::PlotOptions& options) {
+    hfdem::make_figures(run_dir, options);
     return 0;
 }
+
+// Checks a --format list as the command line is parsed: a bad value stops `hfdem run`
+// before the run, not after it.
+const CLI::Validator plot_format_list(
+    [](std::string& list) {
+        try {
+            hfdem::parse_plot_formats(list);
+        } catch (const hfdem::PlotError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    },
+    "", "figure formats");
 
 int command_check(const std::string& case_file, const std::vector<std::string>& sets) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file, case_overrides(sets));
@@ -298,6 +311,10 @@ int main(int argc, char** argv) {
     std::vector<std::string> sets; // --set KEY=VALUE
     int threads = 1;
     bool quiet = false, overwrite = false, resume = false, no_plots = false;
+    std::string plot_format_text = hfdem::default_plot_format;
+    bool no_titles = false;
+    const std::string format_help = "comma-separated: png, pdf, svg (e.g. pdf,png)";
+    const std::string no_titles_help = "figures without titles (for a paper's own captions)";
 
     auto* run = app.add_subcommand("run", "run the scenario of a case file");
     run->add_option("case", case_file, "case file (TOML)")->required();
@@ -315,14 +332,24 @@ int main(int argc, char** argv) {
     run->add_flag("--resume", resume,
                   "continue the run whose checkpoint (checkpoint.bin) the --out directory holds")
         ->excludes(run_overwrite);
-    run->add_flag("--no-plots", no_plots, "do not make the figures (docs/figures.md) at the end");
+    auto* run_no_plots = run->add_flag("--no-plots", no_plots,
+                                       "do not make the figures (docs/figures.md) at the end");
+    run->add_option("--plot-format", plot_format_text,
+                    "formats of the figures at the end, " + format_help)
+        ->check(plot_format_list)
+        ->excludes(run_no_plots)
+        ->capture_default_str();
+    run->add_flag("--plot-no-titles", no_titles, no_titles_help)->excludes(run_no_plots);
 
-    auto* plot =
-        app.add_subcommand("plot", "make the figures (PNG) of a finished run in DIR/figures");
+    auto* plot = app.add_subcommand("plot", "make the figures of a finished run in DIR/figures");
     plot->add_option("dir", out_dir, "the run's output directory")
         ->required()
         ->check(CLI::ExistingDirectory);
     plot->add_flag("--quiet", quiet, "no progress lines on stderr (errors still)");
+    plot->add_option("--format", plot_format_text, "figure formats, " + format_help)
+        ->check(plot_format_list)
+        ->capture_default_str();
+    plot->add_flag("--no-titles", no_titles, no_titles_help);
 
     auto* check = app.add_subcommand("check", "validate a case file, run nothing");
     check->add_option("case", case_file, "case file (TOML)")->required();
@@ -407,11 +434,15 @@ int main(int argc, char** argv) {
 
     CLI11_PARSE(app, argc, argv);
     try {
+        hfdem::PlotOptions plot_options;
+        plot_options.quiet = quiet;
+        plot_options.formats = hfdem::parse_plot_formats(plot_format_text);
+        plot_options.titles = !no_titles;
         if (run->parsed())
             return command_run(case_file, sets, out_dir, threads, quiet, overwrite, resume,
-                               !no_plots);
+                               !no_plots, plot_options);
         if (plot->parsed())
-            return command_plot(out_dir, quiet);
+            return command_plot(out_dir, plot_options);
         if (check->parsed())
             return command_check(case_file, sets);
         if (pack->parsed())

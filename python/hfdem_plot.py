@@ -1,15 +1,19 @@
 #!/usr/bin/env python3
-"""The figures of a finished hfdem run, as PNG files in RUN_DIR/figures/.
+"""The figures of a finished hfdem run, as PNG (PDF, SVG) files in RUN_DIR/figures/.
 
 Reads only the run's own output files (summary.json, timeseries.csv, cracks.csv,
-particles.csv, snapshots.pvd with snapshots/*.vtp, stress_map_*.csv) and writes
+particles.csv, snapshots.pvd with snapshots/*.vtp, stress_map_*.csv) and writes, in
+each format of --format (default png; e.g. --format pdf,png),
 
     fracture.png                    cracks over the specimen (a)
-    crack_position_vs_time.png      crack x-position against time (b)
+    crack_position_vs_time.png      crack distance along the fracture against time (b)
     borehole_pressure.png           borehole pressure, initiation and breakdown (c)
     domains_before_initiation.png   fluid domains around the borehole (d)
     stress_maps.png                 maximum principal stress maps (e)
     particle_size_distribution.png  cumulative particle-size curves (f)
+
+--no-titles leaves the titles off (for a paper, whose captions say it); the axis
+labels, legends and the stress maps' panel labels stay.
 
 A figure whose input files are absent (a UCS run has no borehole pressure) is skipped
 with one line on stderr. A malformed input file is an error: the message names the
@@ -38,6 +42,11 @@ EXIT_MISSING_MODULE = 3
 
 FIGURES_DIRECTORY = "figures"
 DPI = 150
+# The file formats of the figures (hfdem's plot_formats, src/io/plot_runner.hpp).
+FORMATS = ("png", "pdf", "svg")
+DEFAULT_FORMAT = "png"
+# No creation date in a PDF or SVG: the same run gives the same files.
+UNDATED = {"pdf": {"CreationDate": None}, "svg": {"Date": None}}
 
 # Colours and markers of the two crack modes: told apart by both.
 TENSILE_STYLE = {"color": "tab:red", "marker": "o", "label": "tensile"}
@@ -368,19 +377,47 @@ def run_geometry(run_dir, snapshots):
 # Figures
 
 
-def save_figure(figure, directory, file_name):
-    """Writes the PNG under a temporary name, then renames it (atomic on one file system)."""
-    path = os.path.join(directory, file_name)
-    temporary = os.path.join(directory, ".{}.tmp-{}".format(file_name, os.getpid()))
+def parse_formats(text):
+    """The formats of a comma-separated list, each once in the list's order; ValueError
+    naming the value that is not one of FORMATS, and those."""
+    formats = []
+    for name in text.split(","):
+        if name not in FORMATS:
+            raise ValueError("'{}' is not a figure format; allowed: {} (a comma-separated "
+                             "list, e.g. pdf,png)".format(name, ", ".join(FORMATS)))
+        if name not in formats:
+            formats.append(name)
+    return formats
+
+
+def figure_files(stem, formats):
+    """The figure's file names, for messages: 'stem.png', or 'stem.{pdf,png}'."""
+    if len(formats) == 1:
+        return "{}.{}".format(stem, formats[0])
+    return "{}.{{{}}}".format(stem, ",".join(formats))
+
+
+def save_figure(figure, directory, stem, formats):
+    """Writes the figure in each format, each under a temporary name, then renamed
+    (atomic on one file system); returns the paths."""
+    paths = []
     try:
-        # bbox_inches="tight": no label is cut off, whatever the layout left at the edge.
-        figure.savefig(temporary, format="png", dpi=DPI, bbox_inches="tight", pad_inches=0.1)
-        os.replace(temporary, path)
+        for extension in formats:
+            file_name = "{}.{}".format(stem, extension)
+            path = os.path.join(directory, file_name)
+            temporary = os.path.join(directory, ".{}.tmp-{}".format(file_name, os.getpid()))
+            try:
+                # bbox_inches="tight": no label is cut off, whatever the layout left.
+                figure.savefig(temporary, format=extension, dpi=DPI, bbox_inches="tight",
+                               pad_inches=0.1, metadata=UNDATED.get(extension))
+                os.replace(temporary, path)
+            finally:
+                if os.path.exists(temporary):
+                    os.remove(temporary)
+            paths.append(path)
     finally:
         plt.close(figure)
-        if os.path.exists(temporary):
-            os.remove(temporary)
-    return path
+    return paths
 
 
 def run_title(summary):
@@ -388,12 +425,19 @@ def run_title(summary):
     return title if isinstance(title, str) and title else None
 
 
-def new_figure(summary, width, height):
+def new_figure(context, width, height):
+    """A figure with the run's title above it (none with --no-titles)."""
     figure = plt.figure(figsize=(width, height), layout="constrained")
-    title = run_title(summary)
-    if title:
+    title = run_title(context.summary)
+    if title and context.titles:
         figure.suptitle(title, fontsize=9, color="0.3")
     return figure
+
+
+def set_title(context, axes, text):
+    """The axes' title, none with --no-titles."""
+    if context.titles:
+        axes.set_title(text, fontsize=10)
 
 
 def injection_start(summary, timeseries):
@@ -447,8 +491,7 @@ def figure_fracture(context):
     geometry = context.geometry()
     if geometry is None:
         raise MissingInput("particles.csv")
-    summary = context.summary
-    figure = new_figure(summary, 7.0, 6.4)
+    figure = new_figure(context, 7.0, 6.4)
     axes = figure.add_subplot()
     x, y, r = context.final_particles()
     axes.add_collection(
@@ -511,33 +554,71 @@ def figure_fracture(context):
     axes.set_xlabel("x (mm)")
     axes.set_ylabel("y (mm)")
     total = cracks["x"].size
-    axes.set_title(
+    set_title(
+        context,
+        axes,
         "Fracture: {} cracks where their bonds broke, over the final particles\n"
         "(solid: {}{})".format(
             total, geometry.source, "; dashed: borehole" if geometry.borehole_radius else ""
         ),
-        fontsize=10,
     )
     return figure
 
 
+def fracture_direction(summary):
+    """(unit vector, azimuth in degrees) of summary.json's fracture_azimuth_deg (the
+    principal axis of the crack positions, degrees from +x in [0, 180)); (+x, None)
+    without one (fewer than two cracks, a run that does not report it)."""
+    azimuth = summary_number(summary, "fracture_azimuth_deg")
+    angle = math.radians(azimuth) if azimuth is not None else 0.0
+    return np.array([math.cos(angle), math.sin(angle)]), azimuth
+
+
+def time_view(first, last):
+    """The time axis's limits (ms) for events from `first` to `last`: a little before
+    the first, a little after the last."""
+    span = last - first
+    margin = 0.05 * span if span > 0 else 0.05 * max(abs(first), 1.0)
+    return first - margin, last + margin
+
+
 def figure_crack_position(context):
     cracks = context.cracks()
+    geometry = context.geometry()
+    if geometry is None:
+        raise MissingInput("particles.csv (the borehole centre)")
     summary = context.summary
     start = context.injection_start()
     origin = start if start is not None else 0.0
-    figure = new_figure(summary, 7.0, 4.8)
+    figure = new_figure(context, 7.0, 4.8)
     axes = figure.add_subplot()
     time_ms = (cracks["time"] - origin) * 1e3
-    geometry = context.geometry()
-    if geometry is not None and geometry.borehole_radius:
-        axes.axhspan(geometry.cx - geometry.borehole_radius, geometry.cx + geometry.borehole_radius,
-                     color="0.9", label="borehole (x extent)", zorder=0)
-    for style, selection in ((TENSILE_STYLE, cracks["tensile"]), (SHEAR_STYLE, ~cracks["tensile"])):
+    # Signed distance from the borehole centre projected on the fracture's direction: a
+    # fracture along any azimuth spreads over the axis, its two wings on either side.
+    direction, azimuth = fracture_direction(summary)
+    distance = ((cracks["x"] - geometry.cx) * direction[0]
+                + (cracks["y"] - geometry.cy) * direction[1])
+    corners = np.array([[geometry.x0, geometry.y0], [geometry.x1, geometry.y0],
+                        [geometry.x0, geometry.y1], [geometry.x1, geometry.y1]])
+    reach = (corners - [geometry.cx, geometry.cy]) @ direction
+    centre = "borehole" if geometry.borehole_radius else "specimen"
+    if geometry.borehole_radius:
+        axes.axhspan(-geometry.borehole_radius, geometry.borehole_radius, color="0.9",
+                     label="borehole", zorder=0)
+    # The view starts a little before the first crack of the injection: the pressure
+    # ramp before it has no cracks to show (the confinement's, if any, are left of it).
+    of_injection = cracks["time"] >= start if start is not None else np.ones(time_ms.shape, bool)
+    events = list(time_ms[of_injection])
+    for key in ("crack_initiation_time_since_injection_s", "breakdown_time_since_injection_s"):
+        t = summary_number(summary, key) if start is not None else None
+        if t is not None:
+            events.append(t * 1e3)
+    for style, mode in ((TENSILE_STYLE, cracks["tensile"]), (SHEAR_STYLE, ~cracks["tensile"])):
         filled = style is TENSILE_STYLE
+        selection = mode & of_injection
         axes.scatter(
             time_ms[selection],
-            cracks["x"][selection],
+            distance[selection],
             s=18,
             marker=style["marker"],
             facecolors=style["color"] if filled else "none",
@@ -546,8 +627,13 @@ def figure_crack_position(context):
             label="{} ({})".format(style["label"], int(np.count_nonzero(selection))),
             zorder=3,
         )
+    left = None
+    if events:
+        left, right = time_view(min(events), max(events))
+        axes.set_xlim(left, right)
     if start is not None:
-        axes.axvline(0.0, color="0.4", linewidth=0.8, linestyle=":", label="injection starts")
+        if left is None or left <= 0.0:
+            axes.axvline(0.0, color="0.4", linewidth=0.8, linestyle=":", label="injection starts")
         initiation = summary_number(summary, "crack_initiation_time_since_injection_s")
         breakdown = summary_number(summary, "breakdown_time_since_injection_s")
         if initiation is not None:
@@ -559,10 +645,21 @@ def figure_crack_position(context):
         axes.set_xlabel("time since injection started (ms)")
     else:
         axes.set_xlabel("time (ms)")
-    if geometry is not None:
-        axes.set_ylim(geometry.x0, geometry.x1)
-    axes.set_ylabel("crack x-position (mm)")
-    axes.set_title("Crack x-position against time (tensile filled, shear open)", fontsize=10)
+    axes.set_ylim(float(np.min(reach)), float(np.max(reach)))
+    if azimuth is not None:
+        axes.set_ylabel("distance from the {} centre along\nthe fracture azimuth {:.1f}\u00b0 "
+                        "(mm)".format(centre, azimuth))
+    else:
+        axes.set_ylabel("x-distance from the {} centre (mm)".format(centre))
+    hidden = int(np.count_nonzero(~of_injection)) if start is not None else 0
+    set_title(
+        context,
+        axes,
+        "Crack position along the fracture against time (tensile filled, shear open)"
+        + ("" if azimuth is not None else "\n(no fracture azimuth in summary.json: along x)")
+        + ("\n({} cracks of the confinement, before injection, are not shown)".format(hidden)
+           if hidden else ""),
+    )
     axes.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     axes.grid(True, linewidth=0.3)
     return figure
@@ -580,7 +677,7 @@ def figure_borehole_pressure(context):
     pressure = timeseries.numbers("borehole_pressure_mpa")
     start = context.injection_start()
     time_ms = (times - start) * 1e3
-    figure = new_figure(summary, 7.0, 4.8)
+    figure = new_figure(context, 7.0, 4.8)
     axes = figure.add_subplot()
     axes.plot(time_ms, pressure, color="black", linewidth=1.2, label="borehole pressure")
     initiation_t = summary_number(summary, "crack_initiation_time_since_injection_s")
@@ -610,14 +707,16 @@ def figure_borehole_pressure(context):
         twin.set_ylabel("number of cracks", color="tab:gray")
         twin.tick_params(axis="y", colors="tab:gray")
         twin.set_ylim(bottom=0.0)
+        twin.yaxis.set_major_locator(MaxNLocator(integer=True))  # a count
         handles.append(line)
         labels.append(line.get_label())
     axes.legend(handles, labels, fontsize=8, loc="upper left")
     rate = summary_number(summary, "pressurizing_rate_mpa_s")
-    axes.set_title(
+    set_title(
+        context,
+        axes,
         "Borehole pressure during injection"
         + (" (nominal rate R = {:.6g} MPa/s)".format(rate) if rate is not None else ""),
-        fontsize=10,
     )
     return figure
 
@@ -689,8 +788,7 @@ def figure_domains(context):
     saturation = vtp["cell_data"]["saturation"]
     cavity = vtp["cell_data"].get("cavity")
     saturated = saturation >= 1.0 - 1e-9
-    summary = context.summary
-    figure = new_figure(summary, 7.0, 6.0)
+    figure = new_figure(context, 7.0, 6.0)
     axes = figure.add_subplot()
     polygons = [points[p] for p in vtp["polygons"]]
     collection = PolyCollection(polygons, array=pressure, cmap="viridis", edgecolors="0.55",
@@ -731,10 +829,11 @@ def figure_domains(context):
                               label="borehole (cavity domain)"))
     legend = axes.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
     legend.get_frame().set_facecolor("0.8")
-    axes.set_title(
+    set_title(
+        context,
+        axes,
         "Fluid domains around the borehole, snapshot '{}'{}\n({}; {} of {} domains saturated)"
         .format(label, when, why, int(np.count_nonzero(saturated)), len(polygons)),
-        fontsize=10,
     )
     return figure
 
@@ -792,6 +891,37 @@ def cell_edges(centres):
     return np.concatenate([[2 * centres[0] - middle[0]], middle, [2 * centres[-1] - middle[-1]]])
 
 
+def stress_colour_scale(values):
+    """(colour map, vmin, vmax) of the stress maps, one for all panels: where the values
+    have both signs a diverging map centred on zero (red compression, blue tension, the
+    same intensity for the same magnitude); where they have one sign a sequential map
+    over their range (reds for compression, blues for tension: the same meaning of the
+    colours)."""
+    if values.size == 0:
+        return "YlOrRd", 0.0, 1.0
+    low, high = float(np.min(values)), float(np.max(values))
+    if low < 0.0 < high:
+        largest = max(-low, high)
+        return "RdBu_r", -largest, largest
+    if high <= low:
+        high = low + 1.0
+    return ("YlOrRd" if high > 0.0 else "Blues_r"), low, high
+
+
+def mask_borehole(xs, ys, grid, geometry):
+    """The grid with the points inside the borehole masked: the IDW map is not a stress
+    of the rock there."""
+    if geometry is None or not geometry.borehole_radius:
+        return grid
+    gx, gy = np.meshgrid(xs, ys)
+    inside = np.hypot(gx - geometry.cx, gy - geometry.cy) < geometry.borehole_radius
+    return np.where(inside, np.nan, grid)
+
+
+# The stress maps' colour where there is no value.
+NO_VALUE_GREY = "0.85"
+
+
 def figure_stress_maps(context):
     maps = []
     for file_name, when in STRESS_MAPS:
@@ -799,37 +929,42 @@ def figure_stress_maps(context):
             maps.append((read_stress_map(os.path.join(context.run_dir, file_name)), when))
         except MissingInput:
             if any(os.path.isfile(os.path.join(context.run_dir, f)) for f, _ in STRESS_MAPS):
-                say(context.quiet, "stress_maps.png: panel '{}' left out: {} is missing".format(
-                    when, file_name))
+                say(context.quiet, "{}: panel '{}' left out: {} is missing".format(
+                    figure_files("stress_maps", context.formats), when, file_name))
     if not maps:
         raise MissingInput(" and ".join(f for f, _ in STRESS_MAPS))
-    values = np.concatenate([grid[np.isfinite(grid)] for (_, _, grid), _ in maps])
-    if values.size:
-        low, high = float(np.min(values)), float(np.max(values))
-    else:
-        low, high = 0.0, 1.0
-    if high <= low:
-        high = low + 1.0
-    summary = context.summary
-    figure = new_figure(summary, 5.2 * len(maps) + 1.2, 5.4)
-    axes_list = figure.subplots(1, len(maps), squeeze=False)[0]
     geometry = context.geometry()
+    maps = [((xs, ys, mask_borehole(xs, ys, grid, geometry)), when)
+            for (xs, ys, grid), when in maps]
+    values = np.concatenate([grid[np.isfinite(grid)] for (_, _, grid), _ in maps])
+    colour_map, low, high = stress_colour_scale(values)
+    summary = context.summary
+    figure = new_figure(context, 5.2 * len(maps) + 1.2, 5.4)
+    axes_list = figure.subplots(1, len(maps), squeeze=False)[0]
     mesh = None
     for axes, ((xs, ys, grid), when) in zip(axes_list, maps):
         mesh = axes.pcolormesh(cell_edges(xs), cell_edges(ys), np.ma.masked_invalid(grid),
-                               cmap="YlOrRd", vmin=low, vmax=high, shading="flat")
+                               cmap=colour_map, vmin=low, vmax=high, shading="flat")
         if geometry is not None:
+            if geometry.borehole_radius:
+                # The hole without values, like the points without one (not white: that
+                # is zero on a diverging map), and no cell showing through its round edge.
+                axes.add_patch(Circle((geometry.cx, geometry.cy), geometry.borehole_radius,
+                                      facecolor=NO_VALUE_GREY, edgecolor="none", zorder=2))
             geometry.draw(axes)
         axes.set_aspect("equal")
         axes.set_xlabel("x (mm)")
         axes.set_ylabel("y (mm)")
-        axes.set_facecolor("0.85")
-        axes.set_title(when, fontsize=10)
+        axes.set_facecolor(NO_VALUE_GREY)
+        axes.set_title(when, fontsize=10)  # the panel's label: kept without titles
     colour_bar = figure.colorbar(mesh, ax=list(axes_list), shrink=0.85)
     colour_bar.set_label("maximum principal stress $\\sigma_1$ (MPa, compression positive)")
-    figure.suptitle((run_title(summary) + "\n" if run_title(summary) else "")
-                    + "Maximum principal stress $\\sigma_1$, IDW map of the particle stresses "
-                    "(spec E21, E22); grey: no valid value", fontsize=10)
+    if context.titles:
+        figure.suptitle((run_title(summary) + "\n" if run_title(summary) else "")
+                        + "Maximum principal stress $\\sigma_1$, IDW map of the particle "
+                        "stresses (spec E21, E22); grey: no value (the borehole, points without a "
+                        "valid value)",
+                        fontsize=10)
     return figure
 
 
@@ -840,8 +975,7 @@ def figure_particle_sizes(context):
     by_number = np.arange(1, count + 1) / count * 100.0
     area = np.cumsum(np.pi * (0.5 * diameter) ** 2)
     by_area = area / area[-1] * 100.0
-    summary = context.summary
-    figure = new_figure(summary, 6.4, 4.8)
+    figure = new_figure(context, 6.4, 4.8)
     axes = figure.add_subplot()
     axes.step(diameter, by_number, where="post", color="tab:blue", linewidth=1.4,
               label="by number")
@@ -853,30 +987,35 @@ def figure_particle_sizes(context):
     axes.grid(True, linewidth=0.3)
     axes.legend(fontsize=8, loc="upper left")
     median = float(np.median(diameter))
-    axes.set_title(
+    set_title(
+        context,
+        axes,
         "Particle-size distribution: {} particles, d = {:.3g} to {:.3g} mm, median {:.3g} mm"
         .format(count, diameter[0], diameter[-1], median),
-        fontsize=10,
     )
     return figure
 
 
+# The figures, by the stem of their file names.
 FIGURES = (
-    ("fracture.png", figure_fracture),
-    ("crack_position_vs_time.png", figure_crack_position),
-    ("borehole_pressure.png", figure_borehole_pressure),
-    ("domains_before_initiation.png", figure_domains),
-    ("stress_maps.png", figure_stress_maps),
-    ("particle_size_distribution.png", figure_particle_sizes),
+    ("fracture", figure_fracture),
+    ("crack_position_vs_time", figure_crack_position),
+    ("borehole_pressure", figure_borehole_pressure),
+    ("domains_before_initiation", figure_domains),
+    ("stress_maps", figure_stress_maps),
+    ("particle_size_distribution", figure_particle_sizes),
 )
 
 
 class RunContext:
-    """The run directory and its files, each read once, when a figure first asks."""
+    """The run directory and its files, each read once, when a figure first asks; and
+    how the figures are wanted (formats, titles)."""
 
-    def __init__(self, run_dir, quiet):
+    def __init__(self, run_dir, quiet, formats=(DEFAULT_FORMAT,), titles=True):
         self.run_dir = run_dir
         self.quiet = quiet
+        self.formats = list(formats)
+        self.titles = titles
         self.summary = read_summary(run_dir)
         self.snapshots = read_snapshot_index(run_dir)
         self._cache = {}
@@ -916,73 +1055,87 @@ class RunContext:
         return self._once("injection_start", read)
 
 
-def remove_stale(directory, file_name):
-    """Removes a figure of an earlier plotting that this one did not remake: it would
-    no longer show the run's files."""
-    path = os.path.join(directory, file_name)
-    if os.path.isfile(path):
-        os.remove(path)
+def remove_stale(directory, stem):
+    """Removes the files of a figure of an earlier plotting that this one did not remake,
+    in every format: they would no longer show the run's files."""
+    for extension in FORMATS:
+        path = os.path.join(directory, "{}.{}".format(stem, extension))
+        if os.path.isfile(path):
+            os.remove(path)
 
 
-def make_figures(run_dir, quiet):
-    """Makes every figure it has the inputs for; returns the exit code."""
+def make_figures(run_dir, quiet, formats=(DEFAULT_FORMAT,), titles=True):
+    """Makes every figure it has the inputs for, in each of `formats`; returns the exit
+    code."""
     try:
-        context = RunContext(run_dir, quiet)
+        context = RunContext(run_dir, quiet, formats, titles)
     except InputError as e:
         print("hfdem plot: error: {}".format(e), file=sys.stderr)
         return EXIT_BAD_INPUT
     directory = os.path.join(run_dir, FIGURES_DIRECTORY)
     failed = 0
-    for file_name, make in FIGURES:
+    for stem, make in FIGURES:
+        files = figure_files(stem, context.formats)
         try:
             figure = make(context)
         except MissingInput as e:
-            say(quiet, "skipped {}: missing {}".format(file_name, e))
-            remove_stale(directory, file_name)
+            say(quiet, "skipped {}: missing {}".format(files, e))
+            remove_stale(directory, stem)
             continue
         except InputError as e:
-            print("hfdem plot: error: {} not made: {}".format(file_name, e), file=sys.stderr)
+            print("hfdem plot: error: {} not made: {}".format(files, e), file=sys.stderr)
             failed += 1
-            remove_stale(directory, file_name)
+            remove_stale(directory, stem)
             continue
         except Exception as e:  # a bug or an odd input: report it, make the others
-            print("hfdem plot: error: {} not made: {}: {}".format(file_name, type(e).__name__, e),
+            print("hfdem plot: error: {} not made: {}: {}".format(files, type(e).__name__, e),
                   file=sys.stderr)
             failed += 1
             plt.close("all")
-            remove_stale(directory, file_name)
+            remove_stale(directory, stem)
             continue
         try:
             os.makedirs(directory, exist_ok=True)  # only once there is a figure for it
-            path = save_figure(figure, directory, file_name)
+            paths = save_figure(figure, directory, stem, context.formats)
         except OSError as e:
-            print("hfdem plot: error: cannot write {}: {}".format(file_name, e), file=sys.stderr)
+            print("hfdem plot: error: cannot write {}: {}".format(files, e), file=sys.stderr)
             failed += 1
             continue
-        say(quiet, "wrote " + path)
+        for path in paths:
+            say(quiet, "wrote " + path)
     return EXIT_BAD_INPUT if failed else EXIT_OK
 
 
 def main(argv):
     parser = argparse.ArgumentParser(
         prog="hfdem_plot.py",
-        description="Make the PNG figures of a finished hfdem run in RUN_DIR/figures/.",
+        description="Make the figures of a finished hfdem run in RUN_DIR/figures/.",
     )
     parser.add_argument("run_dir", metavar="RUN_DIR", help="the run's output directory")
     parser.add_argument("--quiet", action="store_true",
                         help="no progress lines (errors are still printed)")
+    parser.add_argument("--format", default=DEFAULT_FORMAT, metavar="LIST",
+                        help="figure formats, comma-separated: {} (default {}; e.g. pdf,png)"
+                        .format(", ".join(FORMATS), DEFAULT_FORMAT))
+    parser.add_argument("--no-titles", action="store_true",
+                        help="figures without titles (for a paper's own captions)")
     arguments = parser.parse_args(argv)
+    try:
+        formats = parse_formats(arguments.format)
+    except ValueError as e:
+        print("hfdem plot: error: --format: {}".format(e), file=sys.stderr)
+        return EXIT_USAGE
     if not os.path.isdir(arguments.run_dir):
         print("hfdem plot: error: {} is not a directory".format(arguments.run_dir),
               file=sys.stderr)
         return EXIT_USAGE
-    return make_figures(arguments.run_dir, arguments.quiet)
+    return make_figures(arguments.run_dir, arguments.quiet, formats, not arguments.no_titles)
 
 
 def import_plotting():
     """numpy and matplotlib (Agg, no display), into the module's globals."""
     global np, plt, Circle, Polygon, Rectangle, EllipseCollection, LineCollection
-    global PolyCollection, Line2D
+    global PolyCollection, Line2D, MaxNLocator
     try:
         import numpy as np
         import matplotlib
@@ -992,6 +1145,10 @@ def import_plotting():
         from matplotlib.collections import EllipseCollection, LineCollection, PolyCollection
         from matplotlib.lines import Line2D
         from matplotlib.patches import Circle, Polygon, Rectangle
+        from matplotlib.ticker import MaxNLocator
+
+        # TrueType fonts in a PDF (not Type 3): what journals' submission checks ask for.
+        matplotlib.rcParams["pdf.fonttype"] = 42
     except ImportError as e:
         module = getattr(e, "name", None) or str(e)
         print(

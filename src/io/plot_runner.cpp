@@ -1,10 +1,12 @@
 #include "io/plot_runner.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <iterator>
 #include <spawn.h>
 #include <string>
 #include <sys/wait.h>
@@ -26,7 +28,31 @@ std::string install_hint() {
            " to an interpreter that has numpy and matplotlib)";
 }
 
+std::string joined(const std::vector<std::string>& items, const char* separator) {
+    std::string out;
+    for (const std::string& item : items)
+        out += (out.empty() ? "" : separator) + item;
+    return out;
+}
+
 } // namespace
+
+std::vector<std::string> parse_plot_formats(const std::string& list) {
+    std::vector<std::string> formats;
+    std::size_t begin = 0;
+    while (begin <= list.size()) {
+        const std::size_t end = std::min(list.find(',', begin), list.size());
+        const std::string format = list.substr(begin, end - begin);
+        const std::vector<std::string> allowed(std::begin(plot_formats), std::end(plot_formats));
+        if (std::find(allowed.begin(), allowed.end(), format) == allowed.end())
+            throw PlotError("'" + format + "' is not a figure format; allowed: " +
+                            joined(allowed, ", ") + " (a comma-separated list, e.g. pdf,png)");
+        if (std::find(formats.begin(), formats.end(), format) == formats.end())
+            formats.push_back(format);
+        begin = end + 1;
+    }
+    return formats;
+}
 
 std::filesystem::path plot_interpreter() {
     const char* value = std::getenv(plot_interpreter_variable);
@@ -57,12 +83,15 @@ std::filesystem::path find_plot_script() {
                     "); rebuild hfdem, which copies it next to the program");
 }
 
-void make_figures(const std::filesystem::path& run_dir, bool quiet) {
+void make_figures(const std::filesystem::path& run_dir, const PlotOptions& options) {
     const std::filesystem::path interpreter = plot_interpreter();
     const std::filesystem::path script = find_plot_script();
-    std::vector<std::string> arguments{interpreter.string(), script.string(), run_dir.string()};
-    if (quiet)
+    std::vector<std::string> arguments{interpreter.string(), script.string(), run_dir.string(),
+                                       "--format", joined(options.formats, ",")};
+    if (options.quiet)
         arguments.emplace_back("--quiet");
+    if (!options.titles)
+        arguments.emplace_back("--no-titles");
     std::vector<char*> argv;
     for (std::string& a : arguments)
         argv.push_back(a.data());

@@ -1,7 +1,8 @@
 // The figures of a run (docs/figures.md): `hfdem plot DIR` on run directories written by
 // the test (with the program's own writers where it has them), and the figures made at
-// the end of `hfdem run`. What is checked: which PNG files exist, that they are PNG
-// images of some substance, the exit codes and the messages; not how the plots look.
+// the end of `hfdem run`. What is checked: which figure files exist in which formats,
+// that they are images of some substance, the exit codes and the messages; not how the
+// plots look.
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
 #include "../support/tiny_cases.hpp"
@@ -35,6 +36,14 @@ const std::vector<std::string> all_figures{
     "borehole_pressure.png", "domains_before_initiation.png",
     "stress_maps.png",       "particle_size_distribution.png",
 };
+
+// The figures' file names in another format: "fracture.pdf".
+std::vector<std::string> all_figures_as(const std::string& extension) {
+    std::vector<std::string> names;
+    for (const std::string& png : all_figures)
+        names.push_back(fs::path(png).replace_extension(extension).string());
+    return names;
+}
 
 // Debian's interpreter is the default one; HFDEM_PYTHON would override it.
 bool plotting_available() {
@@ -70,6 +79,18 @@ void expect_figure(const fs::path& path) {
     const std::string bytes = read(path);
     EXPECT_EQ(bytes.substr(0, 8), png_signature) << path;
     EXPECT_GT(bytes.size(), 10'000u) << path;
+}
+
+// A PDF file starts with "%PDF-" (ISO 32000-1, section 7.5.2), an SVG file is XML with an
+// <svg> element; either of some substance (> 5 kB: axes, labels and data).
+void expect_document(const fs::path& path, const std::string& opening) {
+    ASSERT_TRUE(fs::is_regular_file(path)) << path;
+    const std::string bytes = read(path);
+    if (opening == "%PDF-")
+        EXPECT_EQ(bytes.substr(0, 5), opening) << path;
+    else
+        EXPECT_NE(bytes.substr(0, 1000).find(opening), std::string::npos) << path;
+    EXPECT_GT(bytes.size(), 5'000u) << path;
 }
 
 constexpr double mm = hfdem::mm;
@@ -252,6 +273,72 @@ TEST(Figures, HydrofracRunDirectoryGivesAllSixFigures) {
     // Written atomically: no temporary file is left behind.
     for (const auto& entry : fs::directory_iterator(run.dir / "figures"))
         EXPECT_EQ(entry.path().extension(), ".png") << entry.path();
+}
+
+TEST(Figures, FormatPdfWritesEveryFigureAsPdfOnly) {
+    REQUIRE_PLOTTING();
+    const HydrofracRun run("pdf");
+    const Outcome o = run_hfdem("plot " + run.dir.string() + " --format pdf");
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    for (const std::string& name : all_figures_as(".pdf"))
+        expect_document(run.dir / "figures" / name, "%PDF-");
+    for (const std::string& name : all_figures)
+        EXPECT_FALSE(fs::exists(run.dir / "figures" / name)) << name;
+}
+
+TEST(Figures, SeveralFormatsWithoutTitlesWriteEachFigureInEach) {
+    REQUIRE_PLOTTING();
+    const HydrofracRun run("formats");
+    const Outcome o = run_hfdem("plot " + run.dir.string() + " --format pdf,png,svg --no-titles");
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    for (const std::string& name : all_figures)
+        expect_figure(run.dir / "figures" / name);
+    for (const std::string& name : all_figures_as(".pdf"))
+        expect_document(run.dir / "figures" / name, "%PDF-");
+    for (const std::string& name : all_figures_as(".svg"))
+        expect_document(run.dir / "figures" / name, "<svg");
+    // Without titles: the run's title (each figure's first line) is in no figure. An SVG
+    // holds its text as glyph paths, but names each text element after the string.
+    for (const std::string& name : all_figures_as(".svg"))
+        EXPECT_EQ(read(run.dir / "figures" / name).find("Synthetic hydraulic"), std::string::npos)
+            << name;
+}
+
+TEST(Figures, BadFormatIsNamedWithTheAllowedOnes) {
+    const HydrofracRun run("bad-format");
+    const std::string allowed = "'jpg' is not a figure format; allowed: png, pdf, svg";
+    const Outcome plot = run_hfdem("plot " + run.dir.string() + " --format pdf,jpg");
+    EXPECT_NE(plot.exit_code, 0) << plot.output;
+    EXPECT_NE(plot.output.find(allowed), std::string::npos) << plot.output;
+    EXPECT_NE(plot.output.find("--format"), std::string::npos) << plot.output;
+    EXPECT_FALSE(fs::exists(run.dir / "figures"));
+
+    // hfdem run checks it before running, not after.
+    const fs::path dir = hfdem::test::scratch_directory("figures", "bad-format-run");
+    write(dir / "case.toml", hfdem::test::tiny_ucs);
+    const Outcome ran = run_hfdem("run " + (dir / "case.toml").string() + " --quiet --out " +
+                                  (dir / "out").string() + " --plot-format jpg");
+    EXPECT_NE(ran.exit_code, 0) << ran.output;
+    EXPECT_NE(ran.output.find(allowed), std::string::npos) << ran.output;
+    EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+}
+
+TEST(Figures, TheScriptAloneChecksTheFormatToo) {
+    REQUIRE_PLOTTING();
+    const HydrofracRun run("script-format");
+    const std::string command = "/usr/bin/python3 " + std::string(HFDEM_SOURCE_DIR) +
+                                "/python/hfdem_plot.py" + " " + run.dir.string() +
+                                " --format svg,gif 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::string output;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe))
+        output += buffer;
+    const int status = pclose(pipe);
+    EXPECT_EQ(WEXITSTATUS(status), 2) << output; // the script's usage error
+    EXPECT_NE(output.find("--format: 'gif' is not a figure format; allowed: png, pdf, svg"),
+              std::string::npos)
+        << output;
 }
 
 TEST(Figures, WithoutBeforeInitiationTheLastSnapshotBeforeTheFirstCrackIsUsed) {
