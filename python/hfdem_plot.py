@@ -1149,6 +1149,8 @@ def import_plotting():
 
         # TrueType fonts in a PDF (not Type 3): what journals' submission checks ask for.
         matplotlib.rcParams["pdf.fonttype"] = 42
+        # Fixed ids in an SVG (random ones by default): the same run gives the same file.
+        matplotlib.rcParams["svg.hashsalt"] = "hfdem"
     except ImportError as e:
         module = getattr(e, "name", None) or str(e)
         print(
