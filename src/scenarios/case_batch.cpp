@@ -421,7 +421,8 @@ BatchOutcome run_case_batch(const std::vector<BatchCase>& cases, const BatchOpti
         if (case_finished(options.out_dir / cases[k].name)) {
             ++outcome.skipped;
             if (!options.quiet)
-                std::cerr << fmt::format("[cases] {}: finished before, skipped\n", cases[k].name);
+                std::cerr << fmt::format("{} {}: finished before, skipped\n", options.progress_tag,
+                                         cases[k].name);
         } else {
             queue.push_back(k);
         }
@@ -451,10 +452,14 @@ BatchOutcome run_case_batch(const std::vector<BatchCase>& cases, const BatchOpti
         r.start = std::chrono::steady_clock::now();
         r.resumed = resume;
         ++outcome.started;
+        // The count only where there is more than one case to count (an MPI rank runs
+        // its cases one batch of one at a time).
+        const std::string count =
+            total > 1 ? fmt::format(" ({}/{})", outcome.started, total) : std::string();
         if (!options.quiet)
-            std::cerr << fmt::format("[cases] {}: started{} ({}/{}), log in {}\n", c.name,
-                                     resume ? " (resuming its checkpoint)" : "", outcome.started,
-                                     total, (dir / batch_log_file_name).string());
+            std::cerr << fmt::format("{} {}: started{}{}, log in {}\n", options.progress_tag,
+                                     c.name, resume ? " (resuming its checkpoint)" : "", count,
+                                     (dir / batch_log_file_name).string());
         return r;
     };
 
@@ -495,9 +500,10 @@ BatchOutcome run_case_batch(const std::vector<BatchCase>& cases, const BatchOpti
                                                     : -1;
         if (exit_code == exit_checkpoint_refused && done.resumed && outcome.stop_signal == 0) {
             if (!options.quiet)
-                std::cerr << fmt::format("[cases] {}: its checkpoint was refused ({}); "
+                std::cerr << fmt::format("{} {}: its checkpoint was refused ({}); "
                                          "starting it afresh\n",
-                                         c.name, last_message(dir / batch_log_file_name));
+                                         options.progress_tag, c.name,
+                                         last_message(dir / batch_log_file_name));
             --outcome.started;
             running.push_back(start(done.index, false));
             continue;
@@ -516,8 +522,8 @@ BatchOutcome run_case_batch(const std::vector<BatchCase>& cases, const BatchOpti
         if (row.status == CaseStatus::failed)
             ++outcome.failed;
         if (!options.quiet)
-            std::cerr << fmt::format("[cases] {}: {} after {:.1f} s{}\n", c.name, status_text(row),
-                                     seconds,
+            std::cerr << fmt::format("{} {}: {} after {:.1f} s{}\n", options.progress_tag, c.name,
+                                     status_text(row), seconds,
                                      row.stop_reason.empty() ? "" : " (" + row.stop_reason + ")");
     }
     return outcome;

@@ -101,6 +101,8 @@ struct BatchOptions {
     int jobs = 1;    // child processes at a time
     int threads = 1; // --threads of each child
     bool quiet = false;
+    // How the progress lines begin; a rank of an MPI batch names itself ("[cases rank 2]").
+    std::string progress_tag = "[cases]";
     // 0 to go on, or the signal that asks the batch to stop: no new case starts, the
     // running ones get the signal once (they write their partial reports) and the batch
     // waits for them. Unset: never stop early.

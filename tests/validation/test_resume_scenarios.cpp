@@ -15,6 +15,7 @@
 
 #include "../support/scratch_directory.hpp"
 #include "../support/tiny_cases.hpp"
+#include "../support/untimed_summary.hpp"
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
 #include "scenarios/hydrofrac_recorder.hpp"
@@ -278,17 +279,7 @@ std::int64_t resumed_step(const std::string& output) {
     return at == std::string::npos ? -1 : std::stoll(output.substr(at + 9));
 }
 
-// summary.json without the session's keys.
-nlohmann::ordered_json untimed_summary(const fs::path& dir) {
-    auto summary = nlohmann::ordered_json::parse(read(dir / "summary.json"));
-    for (const char* key : {"wall_time_s", "particle_steps_per_s", "case_file"})
-        summary.erase(key);
-    // The checkpoint intervals may differ between a run and its resume (not a result).
-    if (summary.contains("inputs"))
-        for (const char* key : {"checkpoint.interval_wall_s", "checkpoint.interval_steps"})
-            summary["inputs"].erase(key);
-    return summary;
-}
+using test::untimed_summary;
 
 // The result files of a run directory, relative, sorted: all but summary.json (compared
 // as JSON), the resolved case.toml (compared by its fingerprint), the checkpoint, a
