@@ -14,6 +14,7 @@ option(HFDEM_BUILD_TESTS "Build the test suite" ON)
 option(HFDEM_BUILD_BENCH "Build the benchmarks" ON)
 option(HFDEM_BUILD_FUZZ "Build the libFuzzer target of the case loader (clang only)" OFF)
 option(HFDEM_BUILD_PYTHON "Build the Python module hfdem (pybind11), when pybind11 is found" ON)
+option(HFDEM_MPI "hfdem cases --mpi (docs/long-runs.md), when MPI is found" ON)
 
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -59,6 +60,10 @@ endif()
 configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/hfdem/version.hpp @ONLY)
 
 file(GLOB_RECURSE HFDEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+# The batch over MPI ranks is the program's alone (not the library's, nor the Python
+# module's): case_batch_mpi.cpp with MPI, else case_batch_without_mpi.cpp, which says how
+# to get it.
+list(FILTER HFDEM_SOURCES EXCLUDE REGEX "/src/scenarios/case_batch_(without_)?mpi\\.cpp$")
 add_library(hfdem_lib STATIC ${HFDEM_SOURCES})
 target_include_directories(hfdem_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(hfdem_lib PUBLIC tomlplusplus::tomlplusplus fmt::fmt Eigen3::Eigen
@@ -66,6 +71,23 @@ target_link_libraries(hfdem_lib PUBLIC tomlplusplus::tomlplusplus fmt::fmt Eigen
 
 add_executable(hfdem apps/hfdem.cpp)
 target_link_libraries(hfdem PRIVATE hfdem_lib CLI11::CLI11)
+if(HFDEM_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(HFDEM_MPI AND MPI_CXX_FOUND)
+  target_sources(hfdem PRIVATE src/scenarios/case_batch_mpi.cpp)
+  target_link_libraries(hfdem PRIVATE MPI::MPI_CXX)
+  # The C interface only: no C++ bindings (deprecated, and not warning-free).
+  target_compile_definitions(hfdem PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  set(HFDEM_MPI_BUILT ON)
+  message(STATUS "hfdem: hfdem cases --mpi with ${MPIEXEC_EXECUTABLE}")
+else()
+  target_sources(hfdem PRIVATE src/scenarios/case_batch_without_mpi.cpp)
+  if(HFDEM_MPI)
+    message(STATUS "hfdem: MPI not found (Debian: openmpi-bin libopenmpi-dev): hfdem cases "
+                   "--mpi is not built")
+  endif()
+endif()
 
 # The figures (docs/figures.md): the program runs python/hfdem_plot.py, found next to
 # itself (copied there at configure time, again whenever it changes), else in this tree.

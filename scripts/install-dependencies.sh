@@ -9,6 +9,7 @@ packages=(
     libgtest-dev libgmock-dev libbenchmark-dev
     clang clang-format libclang-rt-14-dev libomp-14-dev
     python3 python3-matplotlib python3-numpy python3-dev pybind11-dev python3-pytest
+    openmpi-bin libopenmpi-dev
 )
 missing=()
 for p in "${packages[@]}"; do
