@@ -8,9 +8,12 @@
 #include "io/checkpoint.hpp"
 #include "io/output_directory.hpp"
 #include "io/plot_runner.hpp"
+#include "io/shell_quote.hpp"
 #include "io/table_writers.hpp"
 #include "packing/packing.hpp"
 #include "scenarios/case_batch.hpp"
+#include "scenarios/case_batch_mpi.hpp"
+#include "scenarios/case_batch_slurm.hpp"
 #include "scenarios/case_sweep.hpp"
 #include "scenarios/permeability_calibration.hpp"
 #include "scenarios/run_case.hpp"
@@ -54,12 +57,8 @@ std::vector<hfdem::CaseOverride> case_overrides(const std::vector<std::string>& 
 // " --set 'a=1' --set 'b=2'": the overrides as a shell would take them back.
 std::string set_arguments(const std::vector<std::string>& sets) {
     std::string out;
-    for (const std::string& s : sets) {
-        std::string quoted = "'";
-        for (char c : s)
-            quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-        out += " --set " + quoted + "'";
-    }
+    for (const std::string& s : sets)
+        out += " --set " + hfdem::shell_quoted(s);
     return out;
 }
 
@@ -206,6 +205,8 @@ struct CasesArguments {
     int threads = 0; // 0: 1 when jobs > 1, else the hardware threads
     bool table_only = false;
     bool quiet = false;
+    bool mpi = false;        // over the ranks of an MPI job (mpirun -n K hfdem cases --mpi)
+    std::string slurm_array; // write this Slurm job-array script instead of running
 };
 
 // OUT/comparison.md and comparison.csv over `names`, the table on stdout.
@@ -218,22 +219,37 @@ void write_table(const std::filesystem::path& out, const std::vector<std::string
     std::cout << table.rdbuf();
 }
 
+// How the batch runs: here, `jobs` child processes at a time, or over the ranks of an
+// MPI job (one case per rank at a time).
+enum class BatchPlace { here, mpi_ranks };
+
 // Runs the cases not yet finished as a batch into `out` and writes its comparison table
-// over `names` (hfdem cases, hfdem sweep); the exit code.
+// over `names` (hfdem cases, hfdem sweep); the exit code. Over MPI ranks, rank 0 writes
+// the table and reports; the other ranks exit 0.
 int run_batch_with_table(const std::vector<hfdem::BatchCase>& cases,
-                         const std::filesystem::path& out, int jobs, int threads, bool quiet) {
+                         const std::filesystem::path& out, int jobs, int threads, bool quiet,
+                         BatchPlace place = BatchPlace::here) {
     hfdem::install_stop_signal_handlers();
     hfdem::BatchOptions options;
     options.program = std::filesystem::read_symlink("/proc/self/exe");
     options.out_dir = out;
     options.jobs = jobs;
-    options.threads = threads > 0 ? threads
-                      : jobs > 1
-                          ? 1
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     options.quiet = quiet;
     options.stop_signal = hfdem::requested_stop_signal;
-    const hfdem::BatchOutcome outcome = hfdem::run_case_batch(cases, options);
+    hfdem::BatchOutcome outcome;
+    if (place == BatchPlace::mpi_ranks) {
+        options.threads = threads; // 0: each rank's share of its node (case_batch_mpi.hpp)
+        const hfdem::MpiBatchOutcome mpi = hfdem::run_case_batch_mpi(cases, options);
+        if (!mpi.is_rank_zero)
+            return 0;
+        outcome = mpi.outcome;
+    } else {
+        options.threads = threads > 0 ? threads
+                          : jobs > 1
+                              ? 1
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        outcome = hfdem::run_case_batch(cases, options);
+    }
     std::vector<std::string> names;
     for (const hfdem::BatchCase& c : cases)
         names.push_back(c.name);
@@ -243,12 +259,34 @@ int run_batch_with_table(const std::vector<hfdem::BatchCase>& cases,
     return outcome.failed > 0 ? exit_run_error : 0;
 }
 
+// Writes the job-array script of the selected cases and says how to submit it.
+int write_slurm_array(const CasesArguments& a, const std::vector<hfdem::BatchCase>& cases) {
+    hfdem::SlurmArrayRequest request;
+    request.script = a.slurm_array;
+    request.program = std::filesystem::read_symlink("/proc/self/exe");
+    request.out_dir = a.out_dir;
+    request.cases_dir = a.cases_dir;
+    request.cases = cases;
+    request.threads = a.threads > 0 ? a.threads : 1;
+    request.quiet = a.quiet;
+    const auto ordered = hfdem::write_slurm_array_script(request);
+    std::cerr << fmt::format("wrote {}: a Slurm job array of {} case(s), {} first; submit it "
+                             "with: sbatch {}\n",
+                             a.slurm_array, ordered.size(), ordered.front().name,
+                             hfdem::shell_quoted(a.slurm_array));
+    return 0;
+}
+
 int command_cases(const CasesArguments& a) {
     const std::filesystem::path out = a.out_dir;
-    if (!a.table_only)
-        return run_batch_with_table(
-            hfdem::select_cases(hfdem::list_cases(a.cases_dir), hfdem::split_case_names(a.only)),
-            out, a.jobs, a.threads, a.quiet);
+    if (!a.table_only) {
+        const auto cases =
+            hfdem::select_cases(hfdem::list_cases(a.cases_dir), hfdem::split_case_names(a.only));
+        if (!a.slurm_array.empty())
+            return write_slurm_array(a, cases);
+        return run_batch_with_table(cases, out, a.jobs, a.threads, a.quiet,
+                                    a.mpi ? BatchPlace::mpi_ranks : BatchPlace::here);
+    }
     std::vector<hfdem::BatchCase> found;
     for (const std::string& name : hfdem::cases_in_output(out))
         found.push_back({name, {}});
@@ -369,17 +407,34 @@ int main(int argc, char** argv) {
                  "and OUT/comparison.csv");
     cases->add_option("--out", cases_args.out_dir, "output directory of the batch")->required();
     cases->add_option("--only", cases_args.only, "comma-separated case names (default: all)");
-    cases->add_option("--jobs", cases_args.jobs, "cases run at a time")
-        ->check(CLI::Range(1, 1024))
-        ->capture_default_str();
+    auto* cases_jobs = cases->add_option("--jobs", cases_args.jobs, "cases run at a time")
+                           ->check(CLI::Range(1, 1024))
+                           ->capture_default_str();
     cases
         ->add_option("--threads", cases_args.threads,
                      "OpenMP threads of each case (default: 1 when --jobs > 1, else all)")
         ->check(CLI::Range(1, 1024));
     cases->add_option("--cases-dir", cases_args.cases_dir, "folder of the case files (*.toml)")
         ->capture_default_str();
-    cases->add_flag("--table-only", cases_args.table_only,
-                    "run nothing: rebuild the table from the runs in --out");
+    auto* cases_table_only =
+        cases->add_flag("--table-only", cases_args.table_only,
+                        "run nothing: rebuild the table from the runs in --out");
+    auto* cases_mpi =
+        cases
+            ->add_flag("--mpi", cases_args.mpi,
+                       "run the batch over the ranks of an MPI job, one case per rank at a time, "
+                       "longest expected first (mpirun -n K hfdem cases --mpi ...; "
+                       "docs/long-runs.md); --threads default: each rank's share of its node")
+            ->excludes(cases_jobs)
+            ->excludes(cases_table_only);
+    cases
+        ->add_option("--slurm-array", cases_args.slurm_array,
+                     "run nothing: write a Slurm job-array script (e.g. DIR/job.sh) with one "
+                     "task per selected case, to submit with sbatch (docs/long-runs.md); "
+                     "--threads: its --cpus-per-task (default 1)")
+        ->excludes(cases_jobs)
+        ->excludes(cases_table_only)
+        ->excludes(cases_mpi);
     cases->add_flag("--quiet", cases_args.quiet, "no progress lines on stderr (passed on)");
 
     SweepArguments sweep_args;
