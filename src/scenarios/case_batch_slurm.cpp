@@ -12,8 +12,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Absolute: a task may start in another folder than the command that wrote it.
+std::string plain_path(const fs::path& path) {
+    return fs::absolute(path).lexically_normal().string();
+}
+
+// For the script's commands.
 std::string quoted_path(const fs::path& path) {
-    return shell_quoted(fs::absolute(path).lexically_normal().string());
+    return shell_quoted(plain_path(path));
 }
 
 } // namespace
@@ -40,13 +46,14 @@ std::string slurm_array_script(const SlurmArrayRequest& r) {
 #     sbatch {script}
 # (options on the command line win over the #SBATCH lines below, e.g.
 #     sbatch --cpus-per-task=16 --time=24:00:00 --partition=NAME {script}).
-# Task i runs `hfdem cases --only CASE_i` into {out}/CASE_i/ with SLURM_CPUS_PER_TASK
+# Task i runs `hfdem cases --only CASE_i` into OUT/CASE_i/ with SLURM_CPUS_PER_TASK
 # threads: a requeued or resubmitted task skips a finished case and resumes an
 # interrupted one from its checkpoint (resubmit the whole script after a failure; the
-# finished cases cost nothing). Then it rebuilds {out}/comparison.md and comparison.csv
+# finished cases cost nothing). Then it rebuilds OUT/comparison.md and comparison.csv
 # over the cases there, so the last task to finish leaves the whole table (again at any
-# time: hfdem cases --table-only --out {out}). The tasks' logs:
-# {logs}/, each case's own run.log and batch.json in its folder.
+# time: hfdem cases --table-only --out OUT). The tasks' logs are in OUT/slurm/, each
+# case's own run.log and batch.json in its folder.
+#     OUT = {out_plain}
 #SBATCH --job-name=hfdem-cases
 #SBATCH --array=0-{last}
 #SBATCH --cpus-per-task={threads}
@@ -76,11 +83,9 @@ fi
 exit $status
 )",
         fmt::arg("count", r.cases.size()), fmt::arg("script", quoted_path(r.script)),
-        fmt::arg("out", out), fmt::arg("logs", quoted_path(slurm_log_directory(r.out_dir))),
+        fmt::arg("out", out), fmt::arg("out_plain", plain_path(r.out_dir)),
         fmt::arg("last", r.cases.size() - 1), fmt::arg("threads", r.threads),
-        fmt::arg("log_pattern",
-                 (fs::absolute(slurm_log_directory(r.out_dir)).lexically_normal() / "%x-%A_%a.log")
-                     .string()),
+        fmt::arg("log_pattern", plain_path(slurm_log_directory(r.out_dir) / "%x-%A_%a.log")),
         fmt::arg("names", names), fmt::arg("program", program),
         fmt::arg("cases_dir", quoted_path(r.cases_dir)), fmt::arg("quiet", quiet),
         fmt::arg("lock", lock));
