@@ -18,6 +18,12 @@ if(VALIDATION_TEST_SOURCES)
   target_compile_definitions(hfdem_validation_tests PRIVATE HFDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                             HFDEM_BINARY="$<TARGET_FILE:hfdem>")
   add_dependencies(hfdem_validation_tests hfdem)
+  # The tests of `hfdem cases --mpi` run the program under this mpirun; without MPI they
+  # are skipped.
+  if(HFDEM_MPI_BUILT)
+    target_compile_definitions(hfdem_validation_tests PRIVATE
+                               HFDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
   gtest_discover_tests(hfdem_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
 endif()
 
