@@ -222,10 +222,10 @@ struct CasesArguments {
     std::string slurm_array; // write this Slurm job-array script instead of running
 };
 
-// OUT/comparison.md and comparison.csv over `names`, the table on stdout.
-void write_table(const std::filesystem::path& out, const std::vector<std::string>& names,
+// OUT/comparison.md and comparison.csv over `cases`, the table on stdout.
+void write_table(const std::filesystem::path& out, const std::vector<hfdem::BatchCase>& cases,
                  bool quiet) {
-    hfdem::write_comparison(out, names);
+    hfdem::write_comparison(out, cases);
     if (!quiet)
         std::cerr << "wrote " << (out / "comparison.md").string() << " and comparison.csv\n";
     std::ifstream table(out / "comparison.md");
@@ -263,10 +263,7 @@ int run_batch_with_table(const std::vector<hfdem::BatchCase>& cases,
                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
         outcome = hfdem::run_case_batch(cases, options);
     }
-    std::vector<std::string> names;
-    for (const hfdem::BatchCase& c : cases)
-        names.push_back(c.name);
-    write_table(out, names, quiet);
+    write_table(out, cases, quiet);
     if (outcome.stop_signal != 0)
         return 128 + outcome.stop_signal;
     return outcome.failed > 0 ? exit_run_error : 0;
@@ -305,10 +302,7 @@ int command_cases(const CasesArguments& a) {
         found.push_back({name, {}});
     if (found.empty())
         throw hfdem::BatchError(out.string() + " holds no case results to tabulate");
-    std::vector<std::string> names;
-    for (const hfdem::BatchCase& c : hfdem::select_cases(found, hfdem::split_case_names(a.only)))
-        names.push_back(c.name);
-    write_table(out, names, a.quiet);
+    write_table(out, hfdem::select_cases(found, hfdem::split_case_names(a.only)), a.quiet);
     return 0;
 }
 

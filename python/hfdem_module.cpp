@@ -156,10 +156,7 @@ sweep(const Case& base, const std::string& name,
         options.stop_signal = hfdem::requested_stop_signal;
         outcome = hfdem::run_case_batch(batch, options);
     }
-    std::vector<std::string> names;
-    for (const hfdem::BatchCase& c : batch)
-        names.push_back(c.name);
-    hfdem::write_comparison(dir, names);
+    hfdem::write_comparison(dir, batch);
     return {outcome.stop_signal, outcome.failed};
 }
 

@@ -404,10 +404,10 @@ std::string comparison_csv(const std::vector<CaseRow>& rows) {
 }
 
 std::vector<CaseRow> write_comparison(const fs::path& out_dir,
-                                      const std::vector<std::string>& names) {
+                                      const std::vector<BatchCase>& cases) {
     std::vector<CaseRow> rows;
-    for (const std::string& name : names)
-        rows.push_back(read_case_row(out_dir / name, name));
+    for (const BatchCase& c : cases)
+        rows.push_back(read_case_row(out_dir / c.name, c.name));
     fs::create_directories(out_dir);
     write_file_atomically(out_dir / "comparison.md", comparison_markdown(rows));
     write_file_atomically(out_dir / "comparison.csv", comparison_csv(rows));

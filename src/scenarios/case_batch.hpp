@@ -90,10 +90,11 @@ std::vector<std::string> cases_in_output(const std::filesystem::path& out_dir);
 std::string comparison_markdown(const std::vector<CaseRow>& rows);
 std::string comparison_csv(const std::vector<CaseRow>& rows);
 
-// Reads the rows of `names` from OUT/<name>/ and writes OUT/comparison.md and
-// OUT/comparison.csv, each atomically. Returns the rows.
+// Reads the rows of `cases` (by name, in their order) from OUT/<name>/ and writes
+// OUT/comparison.md and OUT/comparison.csv, each atomically: the table of every batch
+// (hfdem cases, hfdem sweep, hfdem.sweep). Returns the rows.
 std::vector<CaseRow> write_comparison(const std::filesystem::path& out_dir,
-                                      const std::vector<std::string>& names);
+                                      const std::vector<BatchCase>& cases);
 
 struct BatchOptions {
     std::filesystem::path program; // the hfdem binary the children run

@@ -96,7 +96,8 @@ TEST(CaseBatchTable, FromSyntheticSummaries) {
     EXPECT_EQ(hfdem::cases_in_output(out),
               (std::vector<std::string>{"A1-low", "A2-low", "A3-low", "B1-high"}));
 
-    const auto rows = hfdem::write_comparison(out, {"A1-low", "B1-high", "A2-low", "A3-low", "X"});
+    const auto rows = hfdem::write_comparison(
+        out, {{"A1-low", {}}, {"B1-high", {}}, {"A2-low", {}}, {"A3-low", {}}, {"X", {}}});
     ASSERT_EQ(rows.size(), 5u);
     EXPECT_EQ(rows[0].status, hfdem::CaseStatus::finished);
     EXPECT_EQ(*rows[0].particles, 6512);
