@@ -21,6 +21,7 @@ find_package(fmt REQUIRED)
 find_package(Eigen3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(ZLIB REQUIRED) # the compressed ParaView snapshots (io/vtk_writer)
 
 # The program lands at build/hfdem (README and scripts rely on it).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -62,7 +63,7 @@ file(GLOB_RECURSE HFDEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(hfdem_lib STATIC ${HFDEM_SOURCES})
 target_include_directories(hfdem_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(hfdem_lib PUBLIC tomlplusplus::tomlplusplus fmt::fmt Eigen3::Eigen
-                                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+                                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ZLIB::ZLIB)
 
 add_executable(hfdem apps/hfdem.cpp)
 target_link_libraries(hfdem PRIVATE hfdem_lib CLI11::CLI11)
@@ -90,7 +91,8 @@ if(HFDEM_BUILD_PYTHON AND NOT HFDEM_SANITIZE)
     target_include_directories(hfdem_lib_pic PUBLIC ${CMAKE_SOURCE_DIR}/src
                                                     ${CMAKE_BINARY_DIR}/generated)
     target_link_libraries(hfdem_lib_pic PUBLIC tomlplusplus::tomlplusplus fmt::fmt Eigen3::Eigen
-                                               nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+                                               nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+                                               ZLIB::ZLIB)
     pybind11_add_module(hfdem_python python/hfdem_module.cpp)
     target_link_libraries(hfdem_python PRIVATE hfdem_lib_pic)
     # The batch runner of hfdem.sweep starts this program for each case.

@@ -6,9 +6,10 @@ export DEBIAN_FRONTEND=noninteractive
 packages=(
     build-essential cmake git
     libtomlplusplus-dev libcli11-dev libfmt-dev libeigen3-dev nlohmann-json3-dev
-    libgtest-dev libgmock-dev libbenchmark-dev
+    libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
     clang clang-format libclang-rt-14-dev libomp-14-dev
     python3 python3-matplotlib python3-numpy python3-dev pybind11-dev python3-pytest
+    python3-vtk9 # the test tier that reads the snapshot files back with VTK's own readers
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,7 +1,9 @@
 #include "io/vtk_writer.hpp"
 
 #include "io/atomic_file.hpp"
+#include "io/binary_codec.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -9,6 +11,7 @@
 #include <stdexcept>
 #include <string_view>
 #include <utility>
+#include <zlib.h>
 
 namespace hfdem {
 
@@ -143,6 +146,14 @@ void check_arrays(const std::vector<VtkArray>& arrays, std::size_t count, const 
             throw vtk_error(std::string(section) + " array '" + array.name + "' has " +
                             std::to_string(array.components) + " components, expected >= 1");
         const std::size_t components = static_cast<std::size_t>(array.components);
+        if (!array.component_names.empty() && array.component_names.size() != components)
+            throw vtk_error(std::string(section) + " array '" + array.name + "' has " +
+                            std::to_string(array.component_names.size()) +
+                            " component names, expected none or " + std::to_string(components));
+        for (const std::string& c : array.component_names)
+            if (c.empty())
+                throw vtk_error(std::string(section) + " array '" + array.name +
+                                "' has an empty component name");
         const std::size_t expected = count * components;
         if (array.values.size() != expected)
             throw vtk_error(std::string(section) + " array '" + array.name + "' has " +
@@ -201,67 +212,170 @@ void check_polydata(const VtkPolyData& data) {
     check_arrays(data.cell_data, data.cell_count(), "cell", "cells");
 }
 
-// Values on lines of `per_line` numbers (one tuple per line for vectors).
-void append_values(std::string& out, const VtkArray& array) {
-    const std::size_t per_line =
-        array.components == 1 ? 6 : static_cast<std::size_t>(array.components);
-    for (std::size_t k = 0; k < array.values.size(); ++k) {
-        out += k % per_line == 0 ? "          " : " ";
-        if (array.integer)
-            append_integer(out, static_cast<std::int64_t>(array.values[k]));
-        else
-            append_number(out, array.values[k]);
-        if (k % per_line == per_line - 1 || k + 1 == array.values.size())
-            out += '\n';
+// How an array's values are stored in the file. Every value is finite and, for the
+// integer types, integral and in range (check_polydata, or made so by the writer).
+enum class Stored { float64, int32, int64 };
+
+const char* stored_type_name(Stored type) {
+    switch (type) {
+    case Stored::float64:
+        return "Float64";
+    case Stored::int32:
+        return "Int32";
+    case Stored::int64:
+        return "Int64";
     }
+    return "";
 }
 
-void append_data_array(std::string& out, const VtkArray& array) {
-    out += "        <DataArray type=\"";
-    out += array.integer ? "Int32" : "Float64";
-    out += "\" Name=\"";
-    out += xml_attribute(array.name, "array name");
-    out += "\" NumberOfComponents=\"";
-    append_integer(out, array.components);
-    out += "\" format=\"ascii\">\n";
-    append_values(out, array);
-    out += "        </DataArray>\n";
+// VTK's own block size: the uncompressed size of every block but the last.
+constexpr std::size_t zlib_block_size = 32768;
+
+// `bytes` as VTK's compressed data: the header [#blocks][block size][size of the last
+// block if it is partial, else 0][compressed size of each block] (UInt64, the
+// header_type) and the zlib streams of the blocks, one after the other. An empty array
+// is the header (0, block size, 0) alone, as VTK writes it.
+void append_compressed(std::string& appended, std::string_view bytes) {
+    const std::size_t blocks = (bytes.size() + zlib_block_size - 1) / zlib_block_size;
+    std::string streams;
+    std::vector<std::uint64_t> stream_sizes;
+    stream_sizes.reserve(blocks);
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const std::string_view block = bytes.substr(b * zlib_block_size, zlib_block_size);
+        uLongf size = compressBound(static_cast<uLong>(block.size()));
+        const std::size_t at = streams.size();
+        streams.resize(at + size);
+        const int status = compress2(reinterpret_cast<Bytef*>(streams.data() + at), &size,
+                                     reinterpret_cast<const Bytef*>(block.data()),
+                                     static_cast<uLong>(block.size()), Z_DEFAULT_COMPRESSION);
+        if (status != Z_OK)
+            throw std::runtime_error(std::string("VTK output: zlib compress2 failed: ") +
+                                     zError(status));
+        streams.resize(at + size);
+        stream_sizes.push_back(size);
+    }
+    BinaryWriter header(appended);
+    header.count(blocks);
+    header.count(zlib_block_size);
+    header.count(bytes.size() % zlib_block_size);
+    for (const std::uint64_t size : stream_sizes)
+        header.u64(size);
+    appended += streams;
 }
 
-void append_int64_array(std::string& out, const char* name, std::span<const std::int64_t> values) {
-    out += "        <DataArray type=\"Int64\" Name=\"";
-    out += name;
-    out += "\" format=\"ascii\">\n";
-    for (std::size_t k = 0; k < values.size(); ++k) {
-        out += k % 8 == 0 ? "          " : " ";
-        append_integer(out, values[k]);
-        if (k % 8 == 7 || k + 1 == values.size())
-            out += '\n';
+// The DataArray elements of one file, in the file's encoding: for ascii the values
+// inside the element, on lines of `per_line` numbers (one tuple per line for vectors);
+// for binary an empty element pointing (offset) into the appended data, which
+// collects every array's compressed bytes for the end of the file.
+class DataArrayWriter {
+  public:
+    DataArrayWriter(std::string& xml, VtkEncoding encoding) : xml_(xml), encoding_(encoding) {}
+
+    // `name` and `component_names` as XML attribute values (escaped already); `components`
+    // 0 for the 1-component arrays of a cell section, which VTK writes without
+    // NumberOfComponents.
+    template <class T>
+    void write(Stored type, std::string_view name, int components,
+               const std::vector<std::string>& component_names, std::span<const T> values) {
+        xml_ += "        <DataArray type=\"";
+        xml_ += stored_type_name(type);
+        xml_ += "\" Name=\"";
+        xml_ += name;
+        xml_ += '"';
+        if (components != 0) {
+            xml_ += " NumberOfComponents=\"";
+            append_integer(xml_, components);
+            xml_ += '"';
+        }
+        for (std::size_t c = 0; c < component_names.size(); ++c) {
+            xml_ += " ComponentName";
+            append_integer(xml_, static_cast<std::int64_t>(c));
+            xml_ += "=\"";
+            xml_ += component_names[c];
+            xml_ += '"';
+        }
+        if (encoding_ == VtkEncoding::ascii) {
+            xml_ += " format=\"ascii\">\n";
+            append_text(type, std::max(components, 1), values);
+            xml_ += "        </DataArray>\n";
+            return;
+        }
+        xml_ += " format=\"appended\" offset=\"";
+        append_integer(xml_, static_cast<std::int64_t>(appended_.size()));
+        xml_ += "\"/>\n";
+        bytes_.clear();
+        BinaryWriter out(bytes_);
+        for (const T v : values) {
+            if (type == Stored::float64)
+                out.f64(static_cast<double>(v));
+            else if (type == Stored::int32)
+                out.i32(static_cast<std::int32_t>(v));
+            else
+                out.i64(static_cast<std::int64_t>(v));
+        }
+        append_compressed(appended_, bytes_);
     }
-    out += "        </DataArray>\n";
+
+    // The AppendedData element (binary), the end of the file's XML.
+    void finish() {
+        if (encoding_ == VtkEncoding::ascii)
+            return;
+        xml_ += "  <AppendedData encoding=\"raw\">\n   _";
+        xml_ += appended_;
+        xml_ += "\n  </AppendedData>\n";
+    }
+
+  private:
+    template <class T> void append_text(Stored type, int components, std::span<const T> values) {
+        const std::size_t per_line = components == 1 ? 6 : static_cast<std::size_t>(components);
+        for (std::size_t k = 0; k < values.size(); ++k) {
+            xml_ += k % per_line == 0 ? "          " : " ";
+            if (type == Stored::float64)
+                append_number(xml_, static_cast<double>(values[k]));
+            else
+                append_integer(xml_, static_cast<std::int64_t>(values[k]));
+            if (k % per_line == per_line - 1 || k + 1 == values.size())
+                xml_ += '\n';
+        }
+    }
+
+    std::string& xml_;
+    VtkEncoding encoding_;
+    std::string appended_;
+    std::string bytes_; // one array's uncompressed bytes
+};
+
+std::vector<std::string> escaped_component_names(const VtkArray& array) {
+    std::vector<std::string> out;
+    for (const std::string& c : array.component_names)
+        out.push_back(xml_attribute(c, "component name"));
+    return out;
 }
 
 // One cell section (Verts, Lines, Strips, Polys): connectivity and end offsets. VTK
 // itself writes every section, empty ones too.
-void append_cells(std::string& out, const char* section, std::span<const std::int64_t> connectivity,
+void append_cells(std::string& out, DataArrayWriter& arrays, const char* section,
+                  std::span<const std::int64_t> connectivity,
                   std::span<const std::int64_t> offsets) {
     out += "      <";
     out += section;
     out += ">\n";
-    append_int64_array(out, "connectivity", connectivity);
-    append_int64_array(out, "offsets", offsets);
+    arrays.write(Stored::int64, "connectivity", 0, {}, connectivity);
+    arrays.write(Stored::int64, "offsets", 0, {}, offsets);
     out += "      </";
     out += section;
     out += ">\n";
 }
 
-void append_attribute_section(std::string& out, const char* section,
+void append_attribute_section(std::string& out, DataArrayWriter& writer, const char* section,
                               const std::vector<VtkArray>& arrays) {
     out += "      <";
     out += section;
     out += ">\n";
     for (const VtkArray& array : arrays)
-        append_data_array(out, array);
+        writer.write(array.integer ? Stored::int32 : Stored::float64,
+                     xml_attribute(array.name, "array name"), array.components,
+                     escaped_component_names(array), std::span<const double>(array.values));
     out += "      </";
     out += section;
     out += ">\n";
@@ -276,11 +390,12 @@ std::int32_t point_id(std::size_t k) {
 } // namespace
 
 VtkArray vtk_scalars(std::string name, std::span<const double> values) {
-    return VtkArray{std::move(name), std::vector<double>(values.begin(), values.end()), 1, false};
+    return VtkArray{
+        std::move(name), std::vector<double>(values.begin(), values.end()), 1, false, {}};
 }
 
 VtkArray vtk_vectors(std::string name, std::span<const Vec2> values) {
-    VtkArray array{std::move(name), {}, 3, false};
+    VtkArray array{std::move(name), {}, 3, false, {"x", "y", "z"}};
     array.values.reserve(3 * values.size());
     for (const Vec2 v : values) {
         array.values.push_back(v.x);
@@ -290,19 +405,30 @@ VtkArray vtk_vectors(std::string name, std::span<const Vec2> values) {
     return array;
 }
 
-VtkArray vtk_integers(std::string name, std::span<const std::int32_t> values) {
-    return VtkArray{std::move(name), std::vector<double>(values.begin(), values.end()), 1, true};
+VtkArray vtk_tuples(std::string name, std::vector<double> values,
+                    std::vector<std::string> component_names) {
+    const int components = static_cast<int>(component_names.size());
+    return VtkArray{std::move(name), std::move(values), components, false,
+                    std::move(component_names)};
 }
 
-std::string vtp_text(const VtkPolyData& data) {
+VtkArray vtk_integers(std::string name, std::span<const std::int32_t> values) {
+    return VtkArray{
+        std::move(name), std::vector<double>(values.begin(), values.end()), 1, true, {}};
+}
+
+std::string vtp_text(const VtkPolyData& data, VtkEncoding encoding) {
     check_polydata(data);
     const std::size_t n = data.points.size();
 
     std::string out;
-    out.reserve(256 + 64 * n);
+    out.reserve(256 + (encoding == VtkEncoding::ascii ? 64 : 16) * n);
     out += "<?xml version=\"1.0\"?>\n";
     out += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-           "header_type=\"UInt64\">\n";
+           "header_type=\"UInt64\"";
+    if (encoding == VtkEncoding::binary)
+        out += " compressor=\"vtkZLibDataCompressor\"";
+    out += ">\n";
     out += "  <PolyData>\n";
     out += "    <Piece NumberOfPoints=\"";
     append_integer(out, static_cast<std::int64_t>(n));
@@ -314,20 +440,16 @@ std::string vtp_text(const VtkPolyData& data) {
     append_integer(out, static_cast<std::int64_t>(data.polygon_count()));
     out += "\">\n";
 
-    append_attribute_section(out, "PointData", data.point_data);
-    append_attribute_section(out, "CellData", data.cell_data);
+    DataArrayWriter arrays(out, encoding);
+    append_attribute_section(out, arrays, "PointData", data.point_data);
+    append_attribute_section(out, arrays, "CellData", data.cell_data);
 
+    std::vector<double> xyz;
+    xyz.reserve(3 * n);
+    for (const Vec2 p : data.points)
+        xyz.insert(xyz.end(), {p.x, p.y, 0.0});
     out += "      <Points>\n";
-    out += "        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" "
-           "format=\"ascii\">\n";
-    for (const Vec2 p : data.points) {
-        out += "          ";
-        append_number(out, p.x);
-        out += ' ';
-        append_number(out, p.y);
-        out += " 0\n";
-    }
-    out += "        </DataArray>\n";
+    arrays.write(Stored::float64, "Points", 3, {}, std::span<const double>(xyz));
     out += "      </Points>\n";
 
     std::vector<std::int64_t> connectivity;
@@ -336,28 +458,29 @@ std::string vtp_text(const VtkPolyData& data) {
         connectivity.push_back(static_cast<std::int64_t>(k));
         offsets.push_back(static_cast<std::int64_t>(k + 1));
     }
-    append_cells(out, "Verts", connectivity, offsets);
+    append_cells(out, arrays, "Verts", connectivity, offsets);
 
     connectivity.assign(data.line_connectivity.begin(), data.line_connectivity.end());
     offsets.clear();
     for (std::size_t k = 0; k < data.line_count(); ++k)
         offsets.push_back(static_cast<std::int64_t>(2 * (k + 1)));
-    append_cells(out, "Lines", connectivity, offsets);
+    append_cells(out, arrays, "Lines", connectivity, offsets);
 
-    append_cells(out, "Strips", {}, {});
+    append_cells(out, arrays, "Strips", {}, {});
 
     connectivity.assign(data.polygon_connectivity.begin(), data.polygon_connectivity.end());
     offsets.assign(data.polygon_offsets.begin(), data.polygon_offsets.end());
-    append_cells(out, "Polys", connectivity, offsets);
+    append_cells(out, arrays, "Polys", connectivity, offsets);
 
     out += "    </Piece>\n";
     out += "  </PolyData>\n";
+    arrays.finish();
     out += "</VTKFile>\n";
     return out;
 }
 
-void write_vtp(const std::filesystem::path& path, const VtkPolyData& data) {
-    write_file_atomically(path, vtp_text(data));
+void write_vtp(const std::filesystem::path& path, const VtkPolyData& data, VtkEncoding encoding) {
+    write_file_atomically(path, vtp_text(data, encoding));
 }
 
 PvdSeries::PvdSeries(std::filesystem::path pvd_path) : path_(std::move(pvd_path)) {}

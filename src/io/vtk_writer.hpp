@@ -13,22 +13,34 @@ namespace hfdem {
 
 // VTK XML PolyData (.vtp) and collection (.pvd) files for ParaView. Plain data in, no
 // physics: callers convert their state into a VtkPolyData (SI units, as given) and the
-// writer checks it, formats it and writes it atomically. Everything is ascii, every
-// number round-trips (shortest representation that reads back to the same double).
+// writer checks it, formats it and writes it atomically.
+
+// How a .vtp holds its numbers. binary: VTK's appended raw data, each array compressed
+// with zlib in blocks (header_type UInt64, vtkZLibDataCompressor: what ParaView's own
+// writer makes), a fraction of the ascii size (docs/paraview.md). ascii: the numbers as
+// text, each the shortest representation that reads back to the same double, to read by
+// eye or diff. Both carry the same arrays and the same bits.
+enum class VtkEncoding { binary, ascii };
 
 // One named array of per-point or per-cell values, `components` values per tuple
 // (1: scalars, 3: vectors; 2D vectors carry z = 0). `integer` arrays are written as
 // Int32 and must hold integral values in the Int32 range; the others as Float64.
+// `component_names`, empty or one per component, are what ParaView shows for each
+// component (ComponentName0, ...) instead of "0", "1", "2".
 struct VtkArray {
     std::string name;
     std::vector<double> values;
     int components = 1;
     bool integer = false;
+    std::vector<std::string> component_names = {};
 };
 
 VtkArray vtk_scalars(std::string name, std::span<const double> values);
-// Three components per tuple: (x, y, 0).
+// Three components per tuple: (x, y, 0), named X, Y, Z.
 VtkArray vtk_vectors(std::string name, std::span<const Vec2> values);
+// Tuples of component_names.size() values each, `values` tuple after tuple.
+VtkArray vtk_tuples(std::string name, std::vector<double> values,
+                    std::vector<std::string> component_names);
 VtkArray vtk_integers(std::string name, std::span<const std::int32_t> values);
 
 // Points (z = 0) and up to three kinds of cells. Cells are numbered in VTK order:
@@ -52,14 +64,16 @@ struct VtkPolyData {
     std::size_t cell_count() const { return vertex_count() + line_count() + polygon_count(); }
 };
 
-// The .vtp text. Throws std::invalid_argument (naming the array, the index, the size
-// and the expected size) on an array of the wrong size, a non-finite value (a run must
-// never silently write NaN), a cell id out of range, malformed polygon offsets, an
-// empty or repeated array name, or a name that XML cannot carry.
-std::string vtp_text(const VtkPolyData& data);
+// The .vtp file's bytes (text for ascii). Throws std::invalid_argument (naming the
+// array, the index, the size and the expected size) on an array of the wrong size, a
+// non-finite value (a run must never silently write NaN), a cell id out of range,
+// malformed polygon offsets, an empty or repeated array name, component names that are
+// not one per component, or a name that XML cannot carry.
+std::string vtp_text(const VtkPolyData& data, VtkEncoding encoding = VtkEncoding::binary);
 // vtp_text written through write_file_atomically: a killed run leaves the old file
 // or the new one, never half of one.
-void write_vtp(const std::filesystem::path& path, const VtkPolyData& data);
+void write_vtp(const std::filesystem::path& path, const VtkPolyData& data,
+               VtkEncoding encoding = VtkEncoding::binary);
 
 // A .pvd collection (a time series of datasets for ParaView). Every write() rewrites
 // the whole file atomically, so after each add + write the .pvd on disk is valid and

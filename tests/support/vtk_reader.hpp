@@ -1,16 +1,19 @@
 #pragma once
 
 // A small, strict reader of the VTK XML files hfdem writes (.vtp PolyData with ascii
-// DataArrays, .pvd collections), for tests that read back what a run wrote. No XML
-// library is available, so this holds a minimal well-formedness-checking XML parser
-// (elements, attributes, character data, entities, comments, CDATA; no DTDs) and, on
-// top of it, the checks a VTK reader makes: counts, array sizes, cell connectivity.
-// It is independent of io/vtk_writer on purpose: it checks the files, not the code.
+// DataArrays or with raw appended data, zlib-compressed or not; .pvd collections), for
+// tests that read back what a run wrote. No XML library is available, so this holds a
+// minimal well-formedness-checking XML parser (elements, attributes, character data,
+// entities, comments, CDATA; no DTDs) and, on top of it, the checks a VTK reader makes:
+// counts, array sizes, cell connectivity, the compressed blocks' headers. It is
+// independent of io/vtk_writer on purpose: it checks the files, not the code (the
+// validation tier's tests/vtk reads them with VTK's own readers too).
 //
 // Every error throws VtkReadError naming the file (read_*), the line and what is wrong.
 // Non-finite numbers are errors too: hfdem never writes them.
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -19,6 +22,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -26,6 +30,7 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+#include <zlib.h>
 
 namespace hfdem::test {
 
@@ -426,9 +431,11 @@ inline XmlElement parse_xml(std::string_view text) {
 
 struct VtkDataArray {
     std::string name;
-    std::string type; // Float64, Int32, Int64, ...
+    std::string type;   // Float64, Int32, Int64, ...
+    std::string format; // ascii or appended
     int components = 1;
-    std::vector<double> values; // integer types parsed as integers, exact up to 2^53
+    std::vector<std::string> component_names; // ComponentName0, ...: none or one each
+    std::vector<double> values;               // integer types parsed as integers, exact up to 2^53
     std::size_t line = 0;
 
     std::size_t tuples() const { return values.size() / static_cast<std::size_t>(components); }
@@ -488,7 +495,131 @@ struct VtkFileSummary {
 
 namespace vtk_reader_detail {
 
-inline VtkDataArray parse_data_array(const XmlElement& e) {
+// The raw bytes of a file's <AppendedData encoding="raw"> (after its '_') and how its
+// arrays are stored there (the VTKFile's header_type and compressor).
+struct AppendedData {
+    std::string bytes;
+    std::size_t header_size = 4; // UInt32 or UInt64 headers
+    bool zlib = false;
+};
+
+// The XML of `text` without the raw bytes of its appended data (which are no XML), and
+// those bytes. The bytes run from after the '_' to the last </AppendedData>: anything
+// before it, the closing tag's text included, may be data.
+inline std::pair<std::string, std::string> split_appended_data(std::string_view text) {
+    const std::size_t open = text.find("<AppendedData");
+    if (open == std::string_view::npos)
+        return {std::string(text), {}};
+    const std::size_t tag_end = text.find('>', open);
+    const std::size_t close = text.rfind("</AppendedData>");
+    if (tag_end == std::string_view::npos || close == std::string_view::npos || close < tag_end)
+        throw VtkReadError("an <AppendedData> section without its end");
+    const std::size_t underscore = text.find_first_not_of(" \t\n\r", tag_end + 1);
+    if (underscore == std::string_view::npos || underscore >= close || text[underscore] != '_')
+        throw VtkReadError("<AppendedData> does not start its data with '_'");
+    std::string xml(text.substr(0, tag_end + 1));
+    xml += text.substr(close);
+    return {std::move(xml), std::string(text.substr(underscore + 1, close - underscore - 1))};
+}
+
+inline std::uint64_t read_little_endian(std::string_view bytes, std::size_t at, std::size_t size) {
+    std::uint64_t v = 0;
+    for (std::size_t b = 0; b < size; ++b)
+        v |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[at + b])) << (8 * b);
+    return v;
+}
+
+// The uncompressed bytes of the array at `offset` into the appended data: a byte count
+// and the bytes; or, compressed, the header [#blocks][block size][last block's size if
+// partial, else 0][compressed size of each block] and the zlib streams of the blocks.
+inline std::string appended_array_bytes(const AppendedData& data, std::uint64_t offset,
+                                        const std::string& what) {
+    const std::string_view raw = data.bytes;
+    const std::size_t word = data.header_size;
+    std::uint64_t at = offset;
+    const auto next_word = [&](const char* field) {
+        if (at > raw.size() || raw.size() - at < word)
+            throw VtkReadError(what + ": the appended data end inside its header (" + field +
+                               " at byte " + std::to_string(at) + " of " +
+                               std::to_string(raw.size()) + ")");
+        const std::uint64_t v = read_little_endian(raw, static_cast<std::size_t>(at), word);
+        at += word;
+        return v;
+    };
+    constexpr std::uint64_t limit = std::uint64_t{1} << 32; // bytes: far above any test file
+    if (!data.zlib) {
+        const std::uint64_t size = next_word("the byte count");
+        if (size > raw.size() - at)
+            throw VtkReadError(what + ": " + std::to_string(size) +
+                               " bytes announced, fewer are left");
+        return std::string(
+            raw.substr(static_cast<std::size_t>(at), static_cast<std::size_t>(size)));
+    }
+    const std::uint64_t blocks = next_word("the block count");
+    const std::uint64_t block_size = next_word("the block size");
+    const std::uint64_t last_size = next_word("the last block's size");
+    if (blocks > limit / word || (blocks > 0 && block_size == 0) || last_size > block_size)
+        throw VtkReadError(what + ": a compression header that cannot be (" +
+                           std::to_string(blocks) + " blocks of " + std::to_string(block_size) +
+                           ", the last " + std::to_string(last_size) + ")");
+    std::vector<std::uint64_t> compressed(static_cast<std::size_t>(blocks));
+    for (std::uint64_t& c : compressed)
+        c = next_word("a compressed block size");
+    std::string out;
+    for (std::size_t b = 0; b < compressed.size(); ++b) {
+        const bool last = b + 1 == compressed.size();
+        const std::uint64_t expected = last && last_size != 0 ? last_size : block_size;
+        if (compressed[b] > raw.size() - at || expected > limit)
+            throw VtkReadError(what + ": block " + std::to_string(b) + " (" +
+                               std::to_string(compressed[b]) +
+                               " compressed bytes) runs past the appended data");
+        const std::size_t begin = out.size();
+        out.resize(begin + static_cast<std::size_t>(expected));
+        uLongf size = static_cast<uLongf>(expected);
+        const int status = uncompress(reinterpret_cast<Bytef*>(out.data() + begin), &size,
+                                      reinterpret_cast<const Bytef*>(raw.data() + at),
+                                      static_cast<uLong>(compressed[b]));
+        if (status != Z_OK || size != expected)
+            throw VtkReadError(what + ": block " + std::to_string(b) + " does not inflate to " +
+                               std::to_string(expected) + " bytes (zlib: " + zError(status) + ")");
+        at += compressed[b];
+    }
+    return out;
+}
+
+// The values of `bytes` (little-endian `type`s), as doubles.
+inline void decode_values(VtkDataArray& array, std::string_view bytes, const IntegerRange& range,
+                          const std::string& what) {
+    const std::size_t size = array.type.ends_with("64")   ? 8
+                             : array.type.ends_with("32") ? 4
+                             : array.type.ends_with("16") ? 2
+                                                          : 1;
+    if (bytes.size() % size != 0)
+        throw VtkReadError(what + ": " + std::to_string(bytes.size()) +
+                           " bytes, not a whole number of " + array.type + " values");
+    const bool is_signed = array.type.starts_with("Int");
+    for (std::size_t at = 0; at < bytes.size(); at += size) {
+        const std::uint64_t bits = read_little_endian(bytes, at, size);
+        double v = 0;
+        if (array.type == "Float64")
+            v = std::bit_cast<double>(bits);
+        else if (array.type == "Float32")
+            v = std::bit_cast<float>(static_cast<std::uint32_t>(bits));
+        else if (is_signed && size < 8 && (bits >> (8 * size - 1)) != 0)
+            v = static_cast<double>(static_cast<std::int64_t>(bits) -
+                                    (std::int64_t{1} << (8 * size))); // sign-extended
+        else if (is_signed)
+            v = static_cast<double>(static_cast<std::int64_t>(bits));
+        else
+            v = static_cast<double>(bits);
+        if (!range.integer && !std::isfinite(v))
+            throw VtkReadError(what + " value " + std::to_string(array.values.size()) +
+                               " is not finite");
+        array.values.push_back(v);
+    }
+}
+
+inline VtkDataArray parse_data_array(const XmlElement& e, const AppendedData* appended) {
     if (e.name != "DataArray")
         throw VtkReadError(where(e) + " where a <DataArray> was expected");
     if (!e.children.empty())
@@ -504,10 +635,32 @@ inline VtkDataArray parse_data_array(const XmlElement& e) {
         throw VtkReadError(where(e) + " NumberOfComponents " + std::to_string(components) +
                            " is out of range");
     array.components = static_cast<int>(components);
-    const std::string& format = e.attribute("format");
-    if (format != "ascii")
-        throw VtkReadError(where(e) + " format=\"" + format + "\": only ascii is read");
+    for (std::size_t c = 0; c < components; ++c)
+        if (const std::string* n = e.find_attribute("ComponentName" + std::to_string(c)))
+            array.component_names.push_back(*n);
+    if (!array.component_names.empty() && array.component_names.size() != components)
+        throw VtkReadError(where(e) + " '" + array.name + "' names " +
+                           std::to_string(array.component_names.size()) + " of its " +
+                           std::to_string(components) + " components");
+    array.format = e.attribute("format");
     const IntegerRange range = type_range(array.type, e);
+    if (array.format == "appended") {
+        if (!appended)
+            throw VtkReadError(where(e) + " format=\"appended\" in a file without <AppendedData>");
+        if (!is_blank(e.text))
+            throw VtkReadError(where(e) + " is appended but holds text");
+        const std::string what = where(e) + " '" + array.name + "'";
+        decode_values(array, appended_array_bytes(*appended, parse_count(e, "offset", true), what),
+                      range, what);
+        if (array.values.size() % components != 0)
+            throw VtkReadError(what + " has " + std::to_string(array.values.size()) +
+                               " values, not a multiple of " + std::to_string(components) +
+                               " components");
+        return array;
+    }
+    if (array.format != "ascii")
+        throw VtkReadError(where(e) + " format=\"" + array.format +
+                           "\": only ascii and appended are read");
 
     const std::string_view text = e.text;
     std::size_t k = 0;
@@ -550,12 +703,13 @@ inline VtkDataArray parse_data_array(const XmlElement& e) {
     return array;
 }
 
-inline std::vector<VtkDataArray> parse_attribute_section(const XmlElement& e, std::size_t tuples) {
+inline std::vector<VtkDataArray> parse_attribute_section(const XmlElement& e, std::size_t tuples,
+                                                         const AppendedData* appended) {
     check_no_text(e);
     std::vector<VtkDataArray> arrays;
     std::set<std::string> names;
     for (const XmlElement& c : e.children) {
-        VtkDataArray a = parse_data_array(c);
+        VtkDataArray a = parse_data_array(c, appended);
         if (a.name.empty())
             throw VtkReadError(where(c) + " inside <" + e.name + "> has no Name");
         if (!names.insert(a.name).second)
@@ -571,7 +725,8 @@ inline std::vector<VtkDataArray> parse_attribute_section(const XmlElement& e, st
 }
 
 inline VtkCellBlock parse_cells(const XmlElement* e, std::size_t count, std::size_t points,
-                                std::size_t min_points_per_cell, const char* section) {
+                                std::size_t min_points_per_cell, const char* section,
+                                const AppendedData* appended) {
     VtkCellBlock block;
     if (!e) {
         if (count != 0)
@@ -586,7 +741,7 @@ inline VtkCellBlock parse_cells(const XmlElement* e, std::size_t count, std::siz
     std::vector<VtkDataArray> arrays;
     arrays.reserve(e->children.size());
     for (const XmlElement& c : e->children)
-        arrays.push_back(parse_data_array(c));
+        arrays.push_back(parse_data_array(c, appended));
     for (const VtkDataArray& a : arrays) {
         const VtkDataArray** slot = a.name == "connectivity" ? &connectivity
                                     : a.name == "offsets"    ? &offsets
@@ -644,14 +799,45 @@ inline void check_vtk_file(const XmlElement& root, std::string_view type) {
     check_no_text(root);
 }
 
+// The appended data of a VTKFile: its bytes and how they are stored; none (nullopt)
+// without an <AppendedData>.
+inline std::optional<AppendedData> appended_data(const XmlElement& root, std::string bytes) {
+    const XmlElement* section = only_child(root, "AppendedData");
+    if (!section)
+        return std::nullopt;
+    if (section->attribute("encoding") != "raw")
+        throw VtkReadError(where(*section) + " encoding=\"" + section->attribute("encoding") +
+                           "\": only raw is read");
+    AppendedData data;
+    data.bytes = std::move(bytes);
+    const std::string* header = root.find_attribute("header_type");
+    if (header && *header != "UInt32" && *header != "UInt64")
+        throw VtkReadError(where(root) + " header_type=\"" + *header + "\"");
+    data.header_size = header && *header == "UInt64" ? 8 : 4;
+    if (const std::string* compressor = root.find_attribute("compressor")) {
+        if (*compressor != "vtkZLibDataCompressor")
+            throw VtkReadError(where(root) + " compressor=\"" + *compressor +
+                               "\": only vtkZLibDataCompressor is read");
+        data.zlib = true;
+    }
+    if (root.attribute("byte_order") != "LittleEndian")
+        throw VtkReadError(where(root) + " binary data in byte_order=\"" +
+                           root.attribute("byte_order") + "\": only LittleEndian is read");
+    return data;
+}
+
 } // namespace vtk_reader_detail
 
-// A .vtp text: one Piece of PolyData with ascii arrays, checked as VTK would read it.
+// A .vtp file's bytes: one Piece of PolyData with ascii or appended arrays, checked as
+// VTK would read it.
 inline VtkFileSummary parse_vtp(std::string_view text) {
     using namespace vtk_reader_detail;
-    const XmlElement root = parse_xml(text);
+    auto [xml, bytes] = split_appended_data(text);
+    const XmlElement root = parse_xml(xml);
     check_vtk_file(root, "PolyData");
-    check_children(root, {"PolyData"});
+    check_children(root, {"PolyData", "AppendedData"});
+    const std::optional<AppendedData> appended_section = appended_data(root, std::move(bytes));
+    const AppendedData* appended = appended_section ? &*appended_section : nullptr;
     const XmlElement* poly = only_child(root, "PolyData");
     if (!poly)
         throw VtkReadError(where(root) + " has no <PolyData>");
@@ -675,7 +861,7 @@ inline VtkFileSummary parse_vtp(std::string_view text) {
         check_no_text(*points);
         if (points->children.size() != 1)
             throw VtkReadError(where(*points) + " must hold exactly one <DataArray>");
-        s.points = parse_data_array(points->children.front());
+        s.points = parse_data_array(points->children.front(), appended);
         if (s.points.integer() || s.points.components != 3)
             throw VtkReadError(where(*points) + " must be a 3-component Float32/Float64 array");
         if (s.points.tuples() != s.number_of_points)
@@ -688,14 +874,15 @@ inline VtkFileSummary parse_vtp(std::string_view text) {
     }
 
     const std::size_t n = s.number_of_points;
-    s.verts = parse_cells(only_child(piece, "Verts"), s.number_of_verts, n, 1, "Verts");
-    s.lines = parse_cells(only_child(piece, "Lines"), s.number_of_lines, n, 2, "Lines");
-    s.strips = parse_cells(only_child(piece, "Strips"), s.number_of_strips, n, 3, "Strips");
-    s.polys = parse_cells(only_child(piece, "Polys"), s.number_of_polys, n, 3, "Polys");
+    s.verts = parse_cells(only_child(piece, "Verts"), s.number_of_verts, n, 1, "Verts", appended);
+    s.lines = parse_cells(only_child(piece, "Lines"), s.number_of_lines, n, 2, "Lines", appended);
+    s.strips =
+        parse_cells(only_child(piece, "Strips"), s.number_of_strips, n, 3, "Strips", appended);
+    s.polys = parse_cells(only_child(piece, "Polys"), s.number_of_polys, n, 3, "Polys", appended);
     if (const XmlElement* pd = only_child(piece, "PointData"))
-        s.point_data = parse_attribute_section(*pd, n);
+        s.point_data = parse_attribute_section(*pd, n, appended);
     if (const XmlElement* cd = only_child(piece, "CellData"))
-        s.cell_data = parse_attribute_section(*cd, s.number_of_cells());
+        s.cell_data = parse_attribute_section(*cd, s.number_of_cells(), appended);
     return s;
 }
 

@@ -3,6 +3,7 @@
 #include "../support/vtk_reader.hpp"
 #include "io/vtk_writer.hpp"
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <string>
 #include <unistd.h>
 #include <vector>
+#include <zlib.h>
 
 namespace fs = std::filesystem;
 using namespace hfdem;
@@ -59,46 +61,144 @@ std::vector<double> xyz(std::initializer_list<Vec2> points) {
 
 using Ids = std::vector<std::int64_t>;
 
+constexpr VtkEncoding both_encodings[] = {VtkEncoding::binary, VtkEncoding::ascii};
+
+const char* encoding_name(VtkEncoding encoding) {
+    return encoding == VtkEncoding::binary ? "binary" : "ascii";
+}
+
 } // namespace
 
 TEST(VtkWriter, TwoParticlesRoundTripAsVertexCellsWithTheirArrays) {
-    const fs::path dir = scratch("particles");
-    const std::vector<Vec2> position{{0.1, -1.0 / 3.0}, {2.5e-3, 7.0}};
+    for (const VtkEncoding encoding : both_encodings) {
+        SCOPED_TRACE(encoding_name(encoding));
+        const fs::path dir = scratch(std::string("particles-") + encoding_name(encoding));
+        const std::vector<Vec2> position{{0.1, -1.0 / 3.0}, {2.5e-3, 7.0}};
+        const std::vector<double> radius{1.0e-3, 0.7e-3};
+        const std::vector<Vec2> velocity{{1.5, -2.0}, {0.0, 3.25}};
+        const std::vector<std::int32_t> id{0, -7};
+
+        VtkPolyData data = particles_polydata(position, radius);
+        data.point_data.push_back(vtk_vectors("velocity_m_s", velocity));
+        data.point_data.push_back(vtk_integers("id", id));
+        data.cell_data.push_back(vtk_scalars("cell_mass_kg", std::vector<double>{2.0, 3.0}));
+        write_vtp(dir / "particles.vtp", data, encoding);
+        EXPECT_FALSE(fs::exists(dir / "particles.vtp.tmp"));
+
+        const VtkFileSummary s = test::read_vtp(dir / "particles.vtp");
+        EXPECT_EQ(s.number_of_points, 2u);
+        EXPECT_EQ(s.number_of_verts, 2u);
+        EXPECT_EQ(s.number_of_lines, 0u);
+        EXPECT_EQ(s.number_of_strips, 0u);
+        EXPECT_EQ(s.number_of_polys, 0u);
+        EXPECT_EQ(s.verts.connectivity, (Ids{0, 1}));
+        EXPECT_EQ(s.verts.offsets, (Ids{1, 2}));
+        EXPECT_EQ(s.points.type, "Float64");
+        EXPECT_EQ(s.points.values, xyz({position[0], position[1]}));
+
+        ASSERT_EQ(s.point_data.size(), 3u);
+        const auto& r = s.point_array("radius_m");
+        EXPECT_EQ(r.type, "Float64");
+        EXPECT_EQ(r.components, 1);
+        EXPECT_EQ(r.values, radius);
+        EXPECT_TRUE(r.component_names.empty());
+        const auto& v = s.point_array("velocity_m_s");
+        EXPECT_EQ(v.components, 3);
+        EXPECT_EQ(v.values.size(), 2u * 3u);
+        EXPECT_EQ(v.values, xyz({velocity[0], velocity[1]}));
+        EXPECT_EQ(v.component_names, (std::vector<std::string>{"x", "y", "z"}));
+        const auto& i = s.point_array("id");
+        EXPECT_EQ(i.type, "Int32");
+        EXPECT_EQ(i.values, (std::vector<double>{0.0, -7.0}));
+        EXPECT_EQ(s.cell_array("cell_mass_kg").values, (std::vector<double>{2.0, 3.0}));
+        EXPECT_EQ(s.points.format, encoding == VtkEncoding::binary ? "appended" : "ascii");
+    }
+}
+
+// ParaView's legend shows ComponentName0.. instead of "0 1 2" (and "Magnitude").
+TEST(VtkWriter, TensorComponentsCarryTheirNames) {
+    VtkPolyData data = particles_polydata(std::vector<Vec2>{{0, 0}}, std::vector<double>{1.0});
+    data.point_data.push_back(vtk_tuples("stress_pa", {1.0, 2.0, -3.0}, {"xx", "yy", "xy"}));
+    for (const VtkEncoding encoding : both_encodings) {
+        const VtkFileSummary s = test::parse_vtp(vtp_text(data, encoding));
+        const auto& t = s.point_array("stress_pa");
+        EXPECT_EQ(t.components, 3);
+        EXPECT_EQ(t.component_names, (std::vector<std::string>{"xx", "yy", "xy"}));
+        EXPECT_EQ(t.values, (std::vector<double>{1.0, 2.0, -3.0}));
+    }
+    data.point_data.back().component_names.pop_back();
+    EXPECT_NE(invalid_argument_message([&] {
+                  vtp_text(data);
+              }).find("'stress_pa' has 2 component names, expected none or 3"),
+              std::string::npos);
+    data.point_data.back().component_names = {"xx", "", "xy"};
+    EXPECT_NE(invalid_argument_message([&] { vtp_text(data); }).find("empty component name"),
+              std::string::npos);
+}
+
+// The binary layout of VTK's documentation, checked by hand on one small array: the
+// header [#blocks][block size][last partial block][compressed sizes] (UInt64) at the
+// array's offset into the appended data, then the zlib stream of its bytes.
+TEST(VtkWriter, BinaryIsZlibCompressedAppendedDataWithVtksBlockHeader) {
     const std::vector<double> radius{1.0e-3, 0.7e-3};
-    const std::vector<Vec2> velocity{{1.5, -2.0}, {0.0, 3.25}};
-    const std::vector<std::int32_t> id{0, -7};
+    const std::string text =
+        vtp_text(particles_polydata(std::vector<Vec2>{{0, 0}, {1, 0}}, radius));
+    EXPECT_NE(text.find("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                        "header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">"),
+              std::string::npos);
+    EXPECT_NE(text.find("<DataArray type=\"Float64\" Name=\"radius_m\" NumberOfComponents=\"1\" "
+                        "format=\"appended\" offset=\"0\"/>"),
+              std::string::npos);
+    EXPECT_NE(text.find("<DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" "
+                        "offset=\""),
+              std::string::npos);
+    const std::string opening = "<AppendedData encoding=\"raw\">\n   _";
+    const std::size_t data = text.find(opening);
+    ASSERT_NE(data, std::string::npos);
+    EXPECT_TRUE(text.ends_with("\n  </AppendedData>\n</VTKFile>\n"));
+    const std::string_view raw = std::string_view(text).substr(data + opening.size());
+    const auto word = [&](std::size_t k) {
+        std::uint64_t v = 0;
+        for (std::size_t b = 0; b < 8; ++b)
+            v |= static_cast<std::uint64_t>(static_cast<unsigned char>(raw[8 * k + b])) << (8 * b);
+        return v;
+    };
+    EXPECT_EQ(word(0), 1u);     // one block
+    EXPECT_EQ(word(1), 32768u); // VTK's block size
+    EXPECT_EQ(word(2), 16u);    // the last (only) block is partial: two doubles
+    const std::uint64_t compressed = word(3);
+    std::string bytes(16, '\0');
+    uLongf size = 16;
+    ASSERT_EQ(uncompress(reinterpret_cast<Bytef*>(bytes.data()), &size,
+                         reinterpret_cast<const Bytef*>(raw.data() + 32), compressed),
+              Z_OK);
+    ASSERT_EQ(size, 16u);
+    std::uint64_t first = 0;
+    for (std::size_t b = 0; b < 8; ++b)
+        first |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[b])) << (8 * b);
+    EXPECT_EQ(std::bit_cast<double>(first), radius[0]); // little-endian Float64
+}
 
-    VtkPolyData data = particles_polydata(position, radius);
-    data.point_data.push_back(vtk_vectors("velocity_m_s", velocity));
-    data.point_data.push_back(vtk_integers("id", id));
-    data.cell_data.push_back(vtk_scalars("cell_mass_kg", std::vector<double>{2.0, 3.0}));
-    write_vtp(dir / "particles.vtp", data);
-    EXPECT_FALSE(fs::exists(dir / "particles.vtp.tmp"));
-
-    const VtkFileSummary s = test::read_vtp(dir / "particles.vtp");
-    EXPECT_EQ(s.number_of_points, 2u);
-    EXPECT_EQ(s.number_of_verts, 2u);
-    EXPECT_EQ(s.number_of_lines, 0u);
-    EXPECT_EQ(s.number_of_strips, 0u);
-    EXPECT_EQ(s.number_of_polys, 0u);
-    EXPECT_EQ(s.verts.connectivity, (Ids{0, 1}));
-    EXPECT_EQ(s.verts.offsets, (Ids{1, 2}));
-    EXPECT_EQ(s.points.type, "Float64");
-    EXPECT_EQ(s.points.values, xyz({position[0], position[1]}));
-
-    ASSERT_EQ(s.point_data.size(), 3u);
-    const auto& r = s.point_array("radius_m");
-    EXPECT_EQ(r.type, "Float64");
-    EXPECT_EQ(r.components, 1);
-    EXPECT_EQ(r.values, radius);
-    const auto& v = s.point_array("velocity_m_s");
-    EXPECT_EQ(v.components, 3);
-    EXPECT_EQ(v.values.size(), 2u * 3u);
-    EXPECT_EQ(v.values, xyz({velocity[0], velocity[1]}));
-    const auto& i = s.point_array("id");
-    EXPECT_EQ(i.type, "Int32");
-    EXPECT_EQ(i.values, (std::vector<double>{0.0, -7.0}));
-    EXPECT_EQ(s.cell_array("cell_mass_kg").values, (std::vector<double>{2.0, 3.0}));
+// Arrays of several blocks: a full last block has the partial size 0; a partial one
+// its size; an empty array no block (VTK writes the header (0, 32768, 0)).
+TEST(VtkWriter, BinaryArraysOfManyBlocksRoundTrip) {
+    for (const std::size_t n :
+         {std::size_t{0}, std::size_t{4096}, std::size_t{5000}, std::size_t{3 * 4096 + 1}}) {
+        std::vector<Vec2> position;
+        std::vector<double> radius;
+        for (std::size_t k = 0; k < n; ++k) {
+            position.push_back({1.0e-3 * static_cast<double>(k), std::sin(static_cast<double>(k))});
+            radius.push_back(1.0 / static_cast<double>(k + 1));
+        }
+        const VtkFileSummary s = test::parse_vtp(vtp_text(particles_polydata(position, radius)));
+        EXPECT_EQ(s.point_array("radius_m").values, radius) << n;
+        EXPECT_EQ(s.number_of_verts, n);
+        EXPECT_EQ(s.verts.offsets.size(), n);
+        if (n > 0) {
+            EXPECT_EQ(s.verts.offsets.back(), static_cast<std::int64_t>(n));
+            EXPECT_EQ(s.points.values[3 * (n - 1) + 1], position.back().y);
+        }
+    }
 }
 
 TEST(VtkWriter, OneSegmentRoundTripsAsOneLineCell) {
@@ -180,21 +280,25 @@ TEST(VtkWriter, NumbersRoundTripBitForBit) {
     std::vector<Vec2> position;
     for (std::size_t k = 0; k < values.size(); ++k)
         position.push_back({values[k], values[values.size() - 1 - k]});
-    const VtkFileSummary s = test::parse_vtp(vtp_text(particles_polydata(position, values)));
-    const auto& r = s.point_array("radius_m").values;
-    ASSERT_EQ(r.size(), values.size());
-    for (std::size_t k = 0; k < values.size(); ++k) {
-        EXPECT_EQ(r[k], values[k]) << k;
-        EXPECT_EQ(std::signbit(r[k]), std::signbit(values[k])) << k;
-        EXPECT_EQ(s.points.values[3 * k], position[k].x) << k;
-        EXPECT_EQ(s.points.values[3 * k + 1], position[k].y) << k;
+    for (const VtkEncoding encoding : both_encodings) {
+        SCOPED_TRACE(encoding_name(encoding));
+        const VtkFileSummary s =
+            test::parse_vtp(vtp_text(particles_polydata(position, values), encoding));
+        const auto& r = s.point_array("radius_m").values;
+        ASSERT_EQ(r.size(), values.size());
+        for (std::size_t k = 0; k < values.size(); ++k) {
+            EXPECT_EQ(r[k], values[k]) << k;
+            EXPECT_EQ(std::signbit(r[k]), std::signbit(values[k])) << k;
+            EXPECT_EQ(s.points.values[3 * k], position[k].x) << k;
+            EXPECT_EQ(s.points.values[3 * k + 1], position[k].y) << k;
+        }
     }
 }
 
 TEST(VtkWriter, TextHasTheVtkPolyDataLayout) {
     const std::vector<Vec2> a{{0, 0}};
     const std::vector<Vec2> b{{1, 0}};
-    const std::string text = vtp_text(segments_polydata(a, b));
+    const std::string text = vtp_text(segments_polydata(a, b), VtkEncoding::ascii);
     EXPECT_EQ(text.rfind("<?xml version=\"1.0\"?>\n", 0), 0u);
     EXPECT_NE(text.find("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
                         "header_type=\"UInt64\">"),
@@ -219,12 +323,14 @@ TEST(VtkWriter, TextHasTheVtkPolyDataLayout) {
 }
 
 TEST(VtkWriter, EmptyPolyDataIsAValidFile) {
-    const VtkFileSummary s = test::parse_vtp(vtp_text(VtkPolyData{}));
-    EXPECT_EQ(s.number_of_points, 0u);
-    EXPECT_EQ(s.number_of_cells(), 0u);
-    const VtkFileSummary p = test::parse_vtp(vtp_text(particles_polydata({}, {})));
-    EXPECT_EQ(p.number_of_verts, 0u);
-    EXPECT_EQ(p.point_array("radius_m").values.size(), 0u);
+    for (const VtkEncoding encoding : both_encodings) {
+        const VtkFileSummary s = test::parse_vtp(vtp_text(VtkPolyData{}, encoding));
+        EXPECT_EQ(s.number_of_points, 0u);
+        EXPECT_EQ(s.number_of_cells(), 0u);
+        const VtkFileSummary p = test::parse_vtp(vtp_text(particles_polydata({}, {}), encoding));
+        EXPECT_EQ(p.number_of_verts, 0u);
+        EXPECT_EQ(p.point_array("radius_m").values.size(), 0u);
+    }
 }
 
 TEST(VtkWriter, RejectsArraysOfTheWrongSizeNamingThem) {
@@ -306,11 +412,11 @@ TEST(VtkWriter, RejectsMalformedCellsAndArrays) {
     rejects(d, "'a' appears twice");
     d.point_data = {vtk_scalars("", std::vector<double>{1, 2, 3})};
     rejects(d, "empty name");
-    d.point_data = {VtkArray{"flag", {0, 1.5, 2}, 1, true}};
+    d.point_data = {VtkArray{"flag", {0, 1.5, 2}, 1, true, {}}};
     rejects(d, "'flag' value 1 = 1.5 is not an Int32");
-    d.point_data = {VtkArray{"big", {0, 1, 4294967296.0}, 1, true}};
+    d.point_data = {VtkArray{"big", {0, 1, 4294967296.0}, 1, true, {}}};
     rejects(d, "'big' value 2");
-    d.point_data = {VtkArray{"none", {}, 0, false}};
+    d.point_data = {VtkArray{"none", {}, 0, false, {}}};
     rejects(d, "'none' has 0 components");
 }
 
@@ -348,7 +454,7 @@ TEST(VtkWriter, EscapesXmlSpecialCharactersInNames) {
     const std::string name = "a<b>&\"c\" 'd'\tσ_xx";
     VtkPolyData data = particles_polydata(std::vector<Vec2>{{0, 0}}, std::vector<double>{1});
     data.point_data.push_back(vtk_scalars(name, std::vector<double>{2}));
-    const std::string text = vtp_text(data);
+    const std::string text = vtp_text(data, VtkEncoding::ascii);
     EXPECT_EQ(text.find("a<b>"), std::string::npos);
     EXPECT_NE(text.find("a&lt;b&gt;&amp;&quot;c&quot; &apos;d&apos;&#9;σ_xx"), std::string::npos);
     const VtkFileSummary s = test::parse_vtp(text);
@@ -464,7 +570,7 @@ TEST(VtkReader, RejectsMalformedXml) {
 TEST(VtkReader, RejectsVtpFilesThatDisagreeWithThemselves) {
     VtkPolyData data = segments_polydata(std::vector<Vec2>{{0, 0}}, std::vector<Vec2>{{1, 0}});
     data.point_data.push_back(vtk_scalars("p", std::vector<double>{1, 2}));
-    const std::string good = vtp_text(data);
+    const std::string good = vtp_text(data, VtkEncoding::ascii);
     ASSERT_NO_THROW(test::parse_vtp(good));
     const auto edited = [&](const std::string& from, const std::string& to) {
         std::string text = good;
@@ -481,7 +587,31 @@ TEST(VtkReader, RejectsVtpFilesThatDisagreeWithThemselves) {
     rejects(edited("          1 2\n", "          1 2 3\n"), "'p' has 3 tuples");
     rejects(edited("          1 2\n", "          1 nan\n"), "is not finite");
     rejects(edited("          0 1\n", "          0 2\n"), "connectivity entry 1 = 2");
-    rejects(edited("format=\"ascii\"", "format=\"binary\""), "only ascii");
+    rejects(edited("format=\"ascii\"", "format=\"binary\""), "only ascii and appended");
     rejects(edited("type=\"PolyData\"", "type=\"UnstructuredGrid\""), "expected \"PolyData\"");
     rejects(edited("</Piece>", "</Peace>"), "</Peace> closes <Piece>");
+}
+
+TEST(VtkReader, RejectsAppendedDataThatDoesNotDecode) {
+    VtkPolyData data =
+        particles_polydata(std::vector<Vec2>{{0, 0}, {1, 0}}, std::vector<double>{1, 2});
+    const std::string good = vtp_text(data);
+    ASSERT_NO_THROW(test::parse_vtp(good));
+    const auto rejects = [](const std::string& text, const std::string& expected) {
+        const std::string m = read_error_message([&] { test::parse_vtp(text); });
+        EXPECT_NE(m.find(expected), std::string::npos) << "message: '" << m << "'";
+    };
+    const std::size_t data_start = good.find('_', good.find("<AppendedData")) + 1;
+    std::string corrupt = good;
+    corrupt[data_start + 32 + 2] ^= 0x55; // inside the first zlib stream
+    rejects(corrupt, "does not inflate");
+    std::string cut = good;
+    cut.erase(data_start + 8, good.rfind("</AppendedData>") - data_start - 8);
+    rejects(cut, "end inside its header");
+    std::string moved = good;
+    moved.replace(moved.find("offset=\"0\""), 10, "offset=\"9999\"");
+    rejects(moved, "end inside its header");
+    std::string other = good;
+    other.replace(other.find("vtkZLibDataCompressor"), 21, "vtkLZ4DataCompressor");
+    rejects(other, "only vtkZLibDataCompressor");
 }
