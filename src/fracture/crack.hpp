@@ -8,9 +8,12 @@
 
 namespace hfdem {
 
-enum class CrackMode : std::uint8_t { tensile, shear };
+// The values are the codes the snapshot files carry (0 tensile, 1 shear; 0 tension,
+// 1 shear), the names (crack_mode_name, failure_criterion_name) cracks.csv's labels, and
+// the checkpoints store the values: never renumber.
+enum class CrackMode : std::uint8_t { tensile = 0, shear = 1 };
 // Which spring failed: the normal spring in tension (E9) or the shear spring (E10).
-enum class FailureCriterion : std::uint8_t { tension, shear };
+enum class FailureCriterion : std::uint8_t { tension = 0, shear = 1 };
 
 const char* crack_mode_name(CrackMode mode);
 const char* failure_criterion_name(FailureCriterion criterion);

@@ -46,12 +46,13 @@ VtkPolyData domain_polydata(const FluidCoupling& fluid, std::span<const Vec2> po
 }
 
 // The intact bonds as lines between the particle centres, with their spring forces
-// (compression positive) and rest distance.
+// (compression positive); `id` is the bond's row in bonds.csv, `i` and `j` its
+// particles' (particles.csv's id).
 VtkPolyData bond_polydata(const Simulation& simulation) {
     const Particles& p = simulation.particles();
     std::vector<Vec2> a, b;
     std::vector<double> normal, shear, moment;
-    std::vector<std::int32_t> index;
+    std::vector<std::int32_t> index, particle_i, particle_j;
     for (std::size_t k = 0; k < simulation.bonds().size(); ++k) {
         const Bond& bond = simulation.bonds()[k];
         if (!bond.intact)
@@ -62,6 +63,8 @@ VtkPolyData bond_polydata(const Simulation& simulation) {
         shear.push_back(bond.shear_force);
         moment.push_back(bond.moment);
         index.push_back(static_cast<std::int32_t>(k));
+        particle_i.push_back(bond.i);
+        particle_j.push_back(bond.j);
     }
     if (a.empty())
         return {};
@@ -69,36 +72,46 @@ VtkPolyData bond_polydata(const Simulation& simulation) {
     data.cell_data.push_back(vtk_scalars("normal_force_n", normal));
     data.cell_data.push_back(vtk_scalars("shear_force_n", shear));
     data.cell_data.push_back(vtk_scalars("moment_n_m", moment));
-    data.cell_data.push_back(vtk_integers("bond", index));
+    data.cell_data.push_back(vtk_integers("id", index));
+    data.cell_data.push_back(vtk_integers("i", particle_i));
+    data.cell_data.push_back(vtk_integers("j", particle_j));
     return data;
 }
 
 // Each crack as a segment of length D through its position along its orientation (the
-// crack line, perpendicular to the broken bond), with mode 0 tensile / 1 shear.
+// crack line, perpendicular to the broken bond). `id` is its row in cracks.csv; `mode`
+// and `criterion` are the codes of CrackMode and FailureCriterion (fracture/crack.hpp:
+// mode 0 tensile, 1 shear; criterion 0 tension, 1 shear), whose names are cracks.csv's
+// labels: ParaView colours by numbers, not by text.
 VtkPolyData crack_polydata(const CrackCatalogue& cracks) {
     if (cracks.empty())
         return {};
     std::vector<Vec2> a, b;
     std::vector<double> energy, time, pressure;
-    std::vector<std::int32_t> mode, criterion, step;
-    for (const Crack& c : cracks) {
+    std::vector<std::int32_t> id, mode, criterion, step, bond;
+    for (std::size_t k = 0; k < cracks.size(); ++k) {
+        const Crack& c = cracks[k];
         const Vec2 half = 0.5 * c.length * Vec2{std::cos(c.orientation), std::sin(c.orientation)};
         a.push_back(c.position - half);
         b.push_back(c.position + half);
-        mode.push_back(c.mode == CrackMode::tensile ? 0 : 1);
-        criterion.push_back(c.criterion == FailureCriterion::tension ? 0 : 1);
+        id.push_back(static_cast<std::int32_t>(k));
+        mode.push_back(static_cast<std::int32_t>(c.mode));
+        criterion.push_back(static_cast<std::int32_t>(c.criterion));
+        bond.push_back(c.bond);
         energy.push_back(c.energy);
         time.push_back(c.time);
         pressure.push_back(c.borehole_pressure);
         step.push_back(static_cast<std::int32_t>(c.step));
     }
     VtkPolyData data = segments_polydata(a, b);
+    data.cell_data.push_back(vtk_integers("id", id));
     data.cell_data.push_back(vtk_integers("mode", mode));
     data.cell_data.push_back(vtk_integers("criterion", criterion));
     data.cell_data.push_back(vtk_scalars("energy_j", energy));
     data.cell_data.push_back(vtk_scalars("time_s", time));
     data.cell_data.push_back(vtk_integers("step", step));
     data.cell_data.push_back(vtk_scalars("borehole_pressure_pa", pressure));
+    data.cell_data.push_back(vtk_integers("bond", bond));
     return data;
 }
 
@@ -111,6 +124,11 @@ Snapshot take_snapshot(const Simulation& simulation, std::string label, double t
     s.step = simulation.step_count();
     const Particles& p = simulation.particles();
     s.particles = particles_polydata(p.position, p.radius);
+    // particles.csv's id: the particle's index.
+    std::vector<std::int32_t> id(p.size());
+    for (std::size_t k = 0; k < id.size(); ++k)
+        id[k] = static_cast<std::int32_t>(k);
+    s.particles.point_data.push_back(vtk_integers("id", id));
     s.particles.point_data.push_back(vtk_vectors("velocity_m_s", p.velocity));
     s.particles.point_data.push_back(vtk_scalars("spin_rad_s", p.spin));
     s.particles.point_data.push_back(vtk_scalars("rotation_rad", p.rotation));
@@ -125,7 +143,8 @@ Snapshot take_snapshot(const Simulation& simulation, std::string label, double t
         sigma_2.push_back(q.sigma_2);
         angle.push_back(q.angle_rad);
     }
-    s.particles.point_data.push_back({"stress_xx_yy_xy_pa", std::move(tensor), 3, false});
+    s.particles.point_data.push_back(
+        vtk_tuples("stress_xx_yy_xy_pa", std::move(tensor), {"xx", "yy", "xy"}));
     s.particles.point_data.push_back(vtk_scalars("sigma_1_pa", sigma_1));
     s.particles.point_data.push_back(vtk_scalars("sigma_2_pa", sigma_2));
     s.particles.point_data.push_back(vtk_scalars("sigma_1_angle_rad", angle));
