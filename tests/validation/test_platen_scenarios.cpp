@@ -33,11 +33,19 @@ CaseConfig small_case(ScenarioKind kind) {
     c.output.interval_steps = 100;
     return c;
 }
+
+// One thread, no progress lines, nothing written.
+RunOptions quiet_single_thread() {
+    RunOptions options;
+    options.threads = 1;
+    options.quiet = true;
+    return options;
+}
 } // namespace
 
 TEST(PlatenScenarios, UcsReachesPeakThenDrops) {
     const CaseConfig config = small_case(ScenarioKind::ucs);
-    const PlatenTestRun run = run_platen_test(config, RunOptions{1, true, {}, false, {}, {}, {}});
+    const PlatenTestRun run = run_platen_test(config, quiet_single_thread());
     ASSERT_GT(run.samples.size(), 10u);
     const double peak = run.samples[run.peak_index].axial_stress;
     EXPECT_GT(peak, 20e6);   // a bonded rock, not loose sand
@@ -56,7 +64,7 @@ TEST(PlatenScenarios, UcsReachesPeakThenDrops) {
 
 TEST(PlatenScenarios, BrazilianReachesPeakThenDrops) {
     const CaseConfig config = small_case(ScenarioKind::brazilian);
-    const ScenarioResult result = run_brazilian(config, RunOptions{1, true, {}, false, {}, {}, {}});
+    const ScenarioResult result = run_brazilian(config, quiet_single_thread());
     const double sigma_t = result.summary["tensile_strength_mpa"].get<double>();
     EXPECT_GT(sigma_t, 1.0);
     EXPECT_LT(sigma_t, 200.0);
