@@ -63,9 +63,14 @@ std::string set_arguments(const std::vector<std::string>& sets) {
     return out;
 }
 
+// How the snapshots' .vtp files hold their numbers (--ascii-vtk).
+hfdem::VtkEncoding vtk_encoding(bool ascii) {
+    return ascii ? hfdem::VtkEncoding::ascii : hfdem::VtkEncoding::binary;
+}
+
 int command_run(const std::string& case_file, const std::vector<std::string>& sets,
                 const std::string& out_dir, int threads, bool quiet, bool overwrite, bool resume,
-                bool plots) {
+                bool plots, bool ascii_vtk) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file, case_overrides(sets));
     hfdem::CaseRunRequest request;
     request.out_dir = out_dir;
@@ -73,13 +78,15 @@ int command_run(const std::string& case_file, const std::vector<std::string>& se
     request.quiet = quiet;
     request.mode = hfdem::output_mode(resume, overwrite);
     request.case_label = case_file;
+    request.vtk_encoding = vtk_encoding(ascii_vtk);
     const hfdem::ScenarioResult result = hfdem::run_case_into_directory(config, request);
     if (result.stop_signal != 0) {
         const std::string reason = result.summary["stop_reason"].get<std::string>();
         std::cerr << fmt::format("hfdem: {}: wrote the checkpoint {} and a partial report to {}; "
-                                 "continue with: hfdem run {}{} --out {} --resume\n",
+                                 "continue with: hfdem run {}{} --out {} --resume{}\n",
                                  reason, (request.out_dir / hfdem::checkpoint_file_name).string(),
-                                 out_dir, case_file, set_arguments(sets), out_dir);
+                                 out_dir, case_file, set_arguments(sets), out_dir,
+                                 ascii_vtk ? " --ascii-vtk" : "");
         return 128 + result.stop_signal;
     }
     if (!quiet)
@@ -145,7 +152,7 @@ int command_pack(const std::string& case_file, const std::string& out_dir, bool 
 
 int command_calibrate_permeability(const std::string& case_file, const std::string& out_dir,
                                    const hfdem::PermeabilityCalibrationOptions& calibration,
-                                   int threads, bool quiet, bool overwrite) {
+                                   int threads, bool quiet, bool overwrite, bool ascii_vtk) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
     hfdem::check_permeability_calibration(config, calibration);
     hfdem::validate_case_with_specimen(config); // before anything is written
@@ -156,6 +163,7 @@ int command_calibrate_permeability(const std::string& case_file, const std::stri
     options.threads = threads;
     options.stop_signal = hfdem::requested_stop_signal;
     options.output_dir = out_dir; // each trial's snapshots; the last trial's stay
+    options.vtk_encoding = vtk_encoding(ascii_vtk);
     int count = 0;
     const auto progress = [&](const hfdem::CalibrationIteration& step) {
         if (!quiet)
@@ -206,6 +214,7 @@ struct CasesArguments {
     int threads = 0; // 0: 1 when jobs > 1, else the hardware threads
     bool table_only = false;
     bool quiet = false;
+    bool ascii_vtk = false;
 };
 
 // OUT/comparison.md and comparison.csv over `names`, the table on stdout.
@@ -221,7 +230,8 @@ void write_table(const std::filesystem::path& out, const std::vector<std::string
 // Runs the cases not yet finished as a batch into `out` and writes its comparison table
 // over `names` (hfdem cases, hfdem sweep); the exit code.
 int run_batch_with_table(const std::vector<hfdem::BatchCase>& cases,
-                         const std::filesystem::path& out, int jobs, int threads, bool quiet) {
+                         const std::filesystem::path& out, int jobs, int threads, bool quiet,
+                         bool ascii_vtk) {
     hfdem::install_stop_signal_handlers();
     hfdem::BatchOptions options;
     options.program = std::filesystem::read_symlink("/proc/self/exe");
@@ -232,6 +242,7 @@ int run_batch_with_table(const std::vector<hfdem::BatchCase>& cases,
                           ? 1
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     options.quiet = quiet;
+    options.ascii_vtk = ascii_vtk;
     options.stop_signal = hfdem::requested_stop_signal;
     const hfdem::BatchOutcome outcome = hfdem::run_case_batch(cases, options);
     std::vector<std::string> names;
@@ -248,7 +259,7 @@ int command_cases(const CasesArguments& a) {
     if (!a.table_only)
         return run_batch_with_table(
             hfdem::select_cases(hfdem::list_cases(a.cases_dir), hfdem::split_case_names(a.only)),
-            out, a.jobs, a.threads, a.quiet);
+            out, a.jobs, a.threads, a.quiet, a.ascii_vtk);
     std::vector<hfdem::BatchCase> found;
     for (const std::string& name : hfdem::cases_in_output(out))
         found.push_back({name, {}});
@@ -269,6 +280,7 @@ struct SweepArguments {
     int jobs = 1;
     int threads = 0;
     bool quiet = false;
+    bool ascii_vtk = false;
 };
 
 int command_sweep(const SweepArguments& a) {
@@ -284,7 +296,7 @@ int command_sweep(const SweepArguments& a) {
     if (!a.quiet)
         std::cerr << fmt::format("hfdem sweep: {} cases in {}\n", batch.size(),
                                  (out / "cases").string());
-    return run_batch_with_table(batch, out, a.jobs, a.threads, a.quiet);
+    return run_batch_with_table(batch, out, a.jobs, a.threads, a.quiet, a.ascii_vtk);
 }
 
 } // namespace
@@ -297,7 +309,10 @@ int main(int argc, char** argv) {
     std::string case_file, out_dir;
     std::vector<std::string> sets; // --set KEY=VALUE
     int threads = 1;
-    bool quiet = false, overwrite = false, resume = false, no_plots = false;
+    bool quiet = false, overwrite = false, resume = false, no_plots = false, ascii_vtk = false;
+    const std::string ascii_vtk_help =
+        "write the ParaView snapshots (snapshots/*.vtp) as text instead of zlib-compressed "
+        "binary (docs/paraview.md); the results are the same";
 
     auto* run = app.add_subcommand("run", "run the scenario of a case file");
     run->add_option("case", case_file, "case file (TOML)")->required();
@@ -316,6 +331,7 @@ int main(int argc, char** argv) {
                   "continue the run whose checkpoint (checkpoint.bin) the --out directory holds")
         ->excludes(run_overwrite);
     run->add_flag("--no-plots", no_plots, "do not make the figures (docs/figures.md) at the end");
+    run->add_flag("--ascii-vtk", ascii_vtk, ascii_vtk_help);
 
     auto* plot =
         app.add_subcommand("plot", "make the figures (PNG) of a finished run in DIR/figures");
@@ -361,6 +377,7 @@ int main(int argc, char** argv) {
     calibrate_permeability->add_option("--threads", threads, "OpenMP threads")
         ->check(CLI::Range(1, 1024));
     calibrate_permeability->add_flag("--quiet", quiet, "no progress lines on stderr");
+    calibrate_permeability->add_flag("--ascii-vtk", ascii_vtk, ascii_vtk_help);
 
     CasesArguments cases_args;
     auto* cases = app.add_subcommand(
@@ -381,6 +398,7 @@ int main(int argc, char** argv) {
     cases->add_flag("--table-only", cases_args.table_only,
                     "run nothing: rebuild the table from the runs in --out");
     cases->add_flag("--quiet", cases_args.quiet, "no progress lines on stderr (passed on)");
+    cases->add_flag("--ascii-vtk", cases_args.ascii_vtk, ascii_vtk_help + " (passed on)");
 
     SweepArguments sweep_args;
     auto* sweep = app.add_subcommand(
@@ -404,12 +422,13 @@ int main(int argc, char** argv) {
                      "OpenMP threads of each case (default: 1 when --jobs > 1, else all)")
         ->check(CLI::Range(1, 1024));
     sweep->add_flag("--quiet", sweep_args.quiet, "no progress lines on stderr (passed on)");
+    sweep->add_flag("--ascii-vtk", sweep_args.ascii_vtk, ascii_vtk_help + " (passed on)");
 
     CLI11_PARSE(app, argc, argv);
     try {
         if (run->parsed())
             return command_run(case_file, sets, out_dir, threads, quiet, overwrite, resume,
-                               !no_plots);
+                               !no_plots, ascii_vtk);
         if (plot->parsed())
             return command_plot(out_dir, quiet);
         if (check->parsed())
@@ -418,7 +437,7 @@ int main(int argc, char** argv) {
             return command_pack(case_file, out_dir, overwrite);
         if (calibrate_permeability->parsed())
             return command_calibrate_permeability(case_file, out_dir, calibration, threads, quiet,
-                                                  overwrite);
+                                                  overwrite, ascii_vtk);
         if (cases->parsed())
             return command_cases(cases_args);
         if (sweep->parsed())

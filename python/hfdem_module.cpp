@@ -84,8 +84,9 @@ py::dict status_dict(const hfdem::ProgressStatus& s) {
 }
 
 std::pair<std::string, int> run(const Case& c, const std::string& out, int threads, bool overwrite,
-                                bool resume, bool quiet, py::object progress) {
+                                bool resume, bool quiet, bool ascii_vtk, py::object progress) {
     hfdem::CaseRunRequest request;
+    request.vtk_encoding = ascii_vtk ? hfdem::VtkEncoding::ascii : hfdem::VtkEncoding::binary;
     request.out_dir = out;
     request.threads = threads;
     request.quiet = quiet;
@@ -124,7 +125,7 @@ std::pair<int, int>
 sweep(const Case& base, const std::string& name,
       const std::vector<std::pair<std::string, std::vector<std::string>>>& factors,
       const std::vector<Overrides>& listed, bool one_at_a_time, const std::string& out, int jobs,
-      int threads, bool quiet) {
+      int threads, bool quiet, bool ascii_vtk) {
     std::vector<hfdem::SweepFactor> f;
     for (const auto& [key, values] : factors)
         f.push_back({key, values});
@@ -149,6 +150,7 @@ sweep(const Case& base, const std::string& name,
     options.jobs = jobs;
     options.threads = threads;
     options.quiet = quiet;
+    options.ascii_vtk = ascii_vtk;
     hfdem::BatchOutcome outcome;
     {
         py::gil_scoped_release unlocked;
@@ -403,12 +405,14 @@ PYBIND11_MODULE(_hfdem, m) {
         .def_static("restore", &restore, py::arg("case"), py::arg("path"))
         .def(
             "snapshot",
-            [](const BuiltSpecimen& s, const std::string& dir, const std::string& label) {
+            [](const BuiltSpecimen& s, const std::string& dir, const std::string& label,
+               bool ascii_vtk) {
                 const auto entry = hfdem::write_snapshot_files(
-                    dir, hfdem::take_snapshot(*s.simulation, label, s.simulation->time()));
+                    dir, hfdem::take_snapshot(*s.simulation, label, s.simulation->time()),
+                    ascii_vtk ? hfdem::VtkEncoding::ascii : hfdem::VtkEncoding::binary);
                 hfdem::write_snapshot_series(dir, {entry});
             },
-            py::arg("dir"), py::arg("label") = "snapshot")
+            py::arg("dir"), py::arg("label") = "snapshot", py::arg("ascii_vtk") = false)
         .def("cracks", [](const BuiltSpecimen& s) {
             py::list out;
             for (const hfdem::Crack& c : s.simulation->cracks())
@@ -421,10 +425,10 @@ PYBIND11_MODULE(_hfdem, m) {
             return out;
         });
     m.def("_run", &run, py::arg("case"), py::arg("out"), py::arg("threads"), py::arg("overwrite"),
-          py::arg("resume"), py::arg("quiet"), py::arg("progress"));
+          py::arg("resume"), py::arg("quiet"), py::arg("ascii_vtk"), py::arg("progress"));
     m.def("_sweep", &sweep, py::arg("case"), py::arg("name"), py::arg("factors"), py::arg("listed"),
           py::arg("one_at_a_time"), py::arg("out"), py::arg("jobs"), py::arg("threads"),
-          py::arg("quiet"));
+          py::arg("quiet"), py::arg("ascii_vtk"));
     m.attr("program") = HFDEM_PROGRAM;
     m.attr("version") = hfdem::version_string;
 }

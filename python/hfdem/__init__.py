@@ -105,32 +105,35 @@ class Result:
         return f"<hfdem.Result {self.out_dir}: {self.summary.get('stop_reason', '')}>"
 
 
-def run(case, out, threads=None, overwrite=False, resume=False, quiet=True, progress=None):
+def run(case, out, threads=None, overwrite=False, resume=False, quiet=True, progress=None,
+        ascii_vtk=False):
     """Runs `case` (a Case, a path or TOML text) into `out`, as `hfdem run` does: the
     same files, bit for bit. The GIL is released while it steps. Ctrl-C (SIGINT) or
     SIGTERM stops it with a checkpoint and a partial report, then raises
     KeyboardInterrupt; `resume=True` continues it. `progress`, if given, is called about
     once a second with a dict (phase, step, time_s, borehole_pressure_pa,
-    peak_pressure_pa, cracks_tensile, cracks_shear, steps_per_s, eta_s, eta_is_bound)."""
+    peak_pressure_pa, cracks_tensile, cracks_shear, steps_per_s, eta_s, eta_is_bound).
+    `ascii_vtk=True` writes the ParaView snapshots as text (`hfdem run --ascii-vtk`)."""
     if not isinstance(case, Case):
         case = load_case(case)
     threads = threads or os.cpu_count() or 1
     _, signal = _hfdem._run(case, str(out), int(threads), bool(overwrite), bool(resume),
-                            bool(quiet), progress)
+                            bool(quiet), bool(ascii_vtk), progress)
     if signal:
         raise KeyboardInterrupt(f"hfdem.run stopped by signal {signal}: the checkpoint and a "
                                 f"partial report are in {out}; continue with resume=True")
     return Result(out)
 
 
-def sweep(case, factors, out, jobs=1, threads=None, one_at_a_time=False, quiet=True):
+def sweep(case, factors, out, jobs=1, threads=None, one_at_a_time=False, quiet=True,
+          ascii_vtk=False):
     """A parameter study of `case`: `factors` {"dotted.key": [values...]} as the full
     factorial (or, one_at_a_time, the base case and each value alone), or a list of
     override dicts (one case each: [{"a.b": 1}, {"a.b": 2, "c.d": "x"}]), each case a
     resolved case file in OUT/cases run by the batch runner of `hfdem cases` (resumable:
     the same call skips the finished cases). Returns the table of OUT/comparison.csv,
     whose first columns are the varied keys: a pandas DataFrame when pandas is installed,
-    else a list of dicts."""
+    else a list of dicts. `ascii_vtk=True` is passed on to each run (`--ascii-vtk`)."""
     import csv
     if not isinstance(case, Case):
         case = load_case(case)
@@ -143,7 +146,7 @@ def sweep(case, factors, out, jobs=1, threads=None, one_at_a_time=False, quiet=T
             raise ValueError("hfdem.sweep: an empty list of cases")
     threads = threads or (1 if jobs > 1 else (os.cpu_count() or 1))
     signal, failed = _hfdem._sweep(case, name, pairs, listed, bool(one_at_a_time), str(out),
-                                   int(jobs), int(threads), bool(quiet))
+                                   int(jobs), int(threads), bool(quiet), bool(ascii_vtk))
     if signal:
         raise KeyboardInterrupt(f"hfdem.sweep stopped by signal {signal}; the same call "
                                 f"continues it")

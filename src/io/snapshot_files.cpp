@@ -10,7 +10,8 @@ std::string part_file(const std::string& label, int part) {
 }
 } // namespace
 
-SnapshotEntry write_snapshot_files(const std::filesystem::path& dir, const Snapshot& snapshot) {
+SnapshotEntry write_snapshot_files(const std::filesystem::path& dir, const Snapshot& snapshot,
+                                   VtkEncoding encoding) {
     SnapshotEntry entry{snapshot.label, snapshot.time, snapshot.step, 0};
     const VtkPolyData* parts[snapshot_part_count] = {&snapshot.particles, &snapshot.domains,
                                                      &snapshot.bonds, &snapshot.cracks};
@@ -21,7 +22,7 @@ SnapshotEntry write_snapshot_files(const std::filesystem::path& dir, const Snaps
         if (dir.empty())
             continue;
         std::filesystem::create_directories(dir / "snapshots");
-        write_vtp(dir / part_file(snapshot.label, part), *parts[part]);
+        write_vtp(dir / part_file(snapshot.label, part), *parts[part], encoding);
     }
     return entry;
 }

@@ -43,7 +43,8 @@ struct SnapshotEntry {
 
 // The entry of `snapshot`; its files DIR/snapshots/LABEL_PART.vtp (the particles always,
 // the other parts when not empty) are written, each atomically, when `dir` is not empty.
-SnapshotEntry write_snapshot_files(const std::filesystem::path& dir, const Snapshot& snapshot);
+SnapshotEntry write_snapshot_files(const std::filesystem::path& dir, const Snapshot& snapshot,
+                                   VtkEncoding encoding);
 
 // DIR/snapshots.pvd listing the snapshots in time order (a snapshot found later, like the
 // breakdown, may come earlier); when two fall on the same time (a scheduled one at the

@@ -445,6 +445,8 @@ BatchOutcome run_case_batch(const std::vector<BatchCase>& cases, const BatchOpti
                                               resume ? "--resume" : "--overwrite"};
         if (options.quiet)
             arguments.push_back("--quiet");
+        if (options.ascii_vtk)
+            arguments.push_back("--ascii-vtk");
         Running r;
         r.pid = launch(options.program, arguments, dir / batch_log_file_name);
         r.index = index;

@@ -101,6 +101,7 @@ struct BatchOptions {
     int jobs = 1;    // child processes at a time
     int threads = 1; // --threads of each child
     bool quiet = false;
+    bool ascii_vtk = false; // --ascii-vtk to each child
     // 0 to go on, or the signal that asks the batch to stop: no new case starts, the
     // running ones get the signal once (they write their partial reports) and the batch
     // waits for them. Unset: never stop early.
@@ -115,9 +116,9 @@ struct BatchOutcome {
 };
 
 // Runs the cases not yet finished, `jobs` at a time, each as
-// `PROGRAM run CASE --out OUT/<case> --threads T --overwrite [--quiet]` (or `--resume`
-// when OUT/<case> holds a checkpoint; a refused resume starts afresh), its stdout
-// discarded and its stderr in OUT/<case>/run.log, and records how each ended in
+// `PROGRAM run CASE --out OUT/<case> --threads T --overwrite [--quiet] [--ascii-vtk]` (or
+// `--resume` when OUT/<case> holds a checkpoint; a refused resume starts afresh), its
+// stdout discarded and its stderr in OUT/<case>/run.log, and records how each ended in
 // OUT/<case>/batch.json.
 BatchOutcome run_case_batch(const std::vector<BatchCase>& cases, const BatchOptions& options);
 

@@ -63,7 +63,8 @@ struct RunFiles {
 
     void snapshot(const Simulation& sim, std::string label) const {
         rec.snapshots.push_back(write_snapshot_files(
-            options.output_dir, take_snapshot(sim, std::move(label), sim.time())));
+            options.output_dir, take_snapshot(sim, std::move(label), sim.time()),
+            options.vtk_encoding));
     }
     // The stress map of `sim` in stress_map_MOMENT.csv.
     StressMap stress_map(const Simulation& sim, const std::string& moment) const {

@@ -68,7 +68,8 @@ class PermeabilityRun {
     void say(const std::string& line) { session_.progress().message(line); }
     void snapshot(std::string label) {
         rec_.snapshots.push_back(write_snapshot_files(
-            options_.output_dir, take_snapshot(sim_, std::move(label), sim_.fluid().time())));
+            options_.output_dir, take_snapshot(sim_, std::move(label), sim_.fluid().time()),
+            options_.vtk_encoding));
     }
 
     // Phase 0 (spec section 6): the servo walls to the confining stresses, if any.

@@ -17,6 +17,7 @@ ScenarioResult run_case_into_directory(const CaseConfig& config, const CaseRunRe
     options.resume = request.mode == OutputMode::resume;
     options.stop_signal = requested_stop_signal;
     options.output_dir = request.out_dir;
+    options.vtk_encoding = request.vtk_encoding;
     options.progress = request.progress;
     ScenarioResult result = run_scenario(config, options);
     result.summary["case_file"] = request.case_label;

@@ -19,8 +19,9 @@ struct CaseRunRequest {
     std::filesystem::path out_dir;
     int threads = 1;
     bool quiet = false;
-    OutputMode mode = OutputMode::fresh; // resume: continue from out_dir's checkpoint
-    std::string case_label;              // summary.json's case_file (the path as given)
+    OutputMode mode = OutputMode::fresh;            // resume: continue from out_dir's checkpoint
+    VtkEncoding vtk_encoding = VtkEncoding::binary; // RunOptions::vtk_encoding
+    std::string case_label;                         // summary.json's case_file (the path as given)
     std::function<void(const ProgressStatus&)> progress; // RunOptions::progress
 };
 

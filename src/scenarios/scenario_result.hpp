@@ -49,6 +49,9 @@ struct RunOptions {
     // Where the files made during the run go as they are made (snapshots, stress maps):
     // the run's output directory. Empty: they are not written.
     std::filesystem::path output_dir;
+    // How the snapshots' .vtp files hold their numbers (`hfdem run --ascii-vtk`): a run
+    // option, not a case key, since it changes no result (the case fingerprint ignores it).
+    VtkEncoding vtk_encoding = VtkEncoding::binary;
     // Given each progress status, at most once a second of wall time, printed or not
     // (ProgressLine::observe; the Python API's progress callback). Unset: none.
     std::function<void(const ProgressStatus&)> progress;
