@@ -30,6 +30,7 @@ import math
 import os
 import sys
 import xml.etree.ElementTree as ElementTree
+import zlib
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 1
@@ -211,33 +212,109 @@ def read_snapshot_index(run_dir):
     return entries
 
 
-def _data_array_values(array, what):
+def _split_appended_data(data):
+    """The XML of a .vtp file's bytes without the raw bytes of its <AppendedData> (which
+    are no XML), and those bytes (from after the '_' to the last </AppendedData>); None
+    when the file has no appended data."""
+    start = data.find(b"<AppendedData")
+    if start < 0:
+        return data, None
+    tag_end = data.find(b">", start)
+    close = data.rfind(b"</AppendedData>")
+    underscore = data.find(b"_", tag_end)
+    if tag_end < 0 or close < 0 or underscore < 0 or underscore > close:
+        raise ValueError("an <AppendedData> section without its '_' or its end")
+    return data[: tag_end + 1] + data[close:], data[underscore + 1 : close]
+
+
+_VTK_TYPES = {"Float64": "<f8", "Float32": "<f4", "Int64": "<i8", "Int32": "<i4",
+              "Int16": "<i2", "Int8": "<i1", "UInt64": "<u8", "UInt32": "<u4",
+              "UInt16": "<u2", "UInt8": "<u1"}
+
+
+def _appended_bytes(appended, offset, what):
+    """The uncompressed bytes of the array at `offset` into the appended data: VTK's
+    byte count and bytes, or (zlib) its header [#blocks][block size][last partial block
+    size, 0 if full][compressed size of each block] and the blocks' zlib streams."""
+    raw, word, compressed = appended["bytes"], appended["header_size"], appended["zlib"]
+    header_type = "<u8" if word == 8 else "<u4"
+
+    def words(at, count):
+        if at + word * count > len(raw):
+            raise InputError("{}: the appended data end inside a header".format(what))
+        return [int(v) for v in np.frombuffer(raw, dtype=header_type, count=count, offset=at)]
+
+    if not compressed:
+        (size,) = words(offset, 1)
+        begin = offset + word
+        if begin + size > len(raw):
+            raise InputError("{}: the appended data end inside an array".format(what))
+        return raw[begin : begin + size]
+    blocks, block_size, last_size = words(offset, 3)
+    sizes = words(offset + 3 * word, blocks)
+    at = offset + (3 + blocks) * word
+    out = []
+    for b, size in enumerate(sizes):
+        expected = last_size if b + 1 == blocks and last_size else block_size
+        try:
+            block = zlib.decompress(raw[at : at + size])
+        except zlib.error as e:
+            raise InputError("{}: block {} does not inflate: {}".format(what, b, e)) from None
+        if len(block) != expected:
+            raise InputError("{}: block {} inflates to {} bytes, expected {}".format(
+                what, b, len(block), expected))
+        out.append(block)
+        at += size
+    return b"".join(out)
+
+
+def _data_array_values(array, what, appended=None):
+    name = "{}: DataArray '{}'".format(what, array.get("Name"))
+    if array.get("format") == "appended":
+        dtype = _VTK_TYPES.get(array.get("type"))
+        if appended is None or dtype is None or array.get("offset") is None:
+            raise InputError("{}: appended data that cannot be read (type {!r})".format(
+                name, array.get("type")))
+        data = _appended_bytes(appended, int(array.get("offset")), name)
+        if len(data) % np.dtype(dtype).itemsize:
+            raise InputError("{}: not a whole number of {} values".format(name, array.get("type")))
+        return np.frombuffer(data, dtype=dtype).astype(float)
     text = array.text or ""
     try:
         return np.array([float(v) for v in text.split()], dtype=float)
     except ValueError:
-        raise InputError(
-            "{}: DataArray '{}' holds a non-number".format(what, array.get("Name"))
-        ) from None
+        raise InputError("{} holds a non-number".format(name)) from None
 
 
 def read_vtp(path):
-    """A .vtp file of vtk_writer: points (n x 2, m), polygons (list of point-index
-    arrays), point and cell data arrays by name."""
+    """A .vtp file of vtk_writer (ascii, or binary: raw appended data, zlib-compressed):
+    points (n x 2, m), polygons (list of point-index arrays), point and cell data arrays
+    by name."""
     name = os.path.relpath(path, os.path.dirname(os.path.dirname(path)))
     if not os.path.isfile(path):
         raise MissingInput(name)
     try:
-        root = ElementTree.parse(path).getroot()
-    except (OSError, ElementTree.ParseError) as e:
+        with open(path, "rb") as f:
+            xml, raw = _split_appended_data(f.read())
+        root = ElementTree.fromstring(xml)
+    except (OSError, ValueError, ElementTree.ParseError) as e:
         raise InputError("{}: not readable XML: {}".format(name, e)) from None
+    appended = None
+    if raw is not None:
+        if root.get("byte_order") != "LittleEndian":
+            raise InputError("{}: binary data not in LittleEndian order".format(name))
+        compressor = root.get("compressor")
+        if compressor not in (None, "vtkZLibDataCompressor"):
+            raise InputError("{}: compressor {} is not read".format(name, compressor))
+        appended = {"bytes": raw, "header_size": 8 if root.get("header_type") == "UInt64" else 4,
+                    "zlib": compressor is not None}
     piece = root.find("PolyData/Piece")
     if piece is None:
         raise InputError("{}: no PolyData/Piece element".format(name))
     points_array = piece.find("Points/DataArray")
     if points_array is None:
         raise InputError("{}: no Points".format(name))
-    points = _data_array_values(points_array, name)
+    points = _data_array_values(points_array, name, appended)
     if points.size % 3 != 0:
         raise InputError("{}: {} point coordinates, not a multiple of 3".format(name, points.size))
     points = points.reshape(-1, 3)[:, :2]
@@ -247,7 +324,7 @@ def read_vtp(path):
         element = piece.find(section)
         if element is not None:
             for array in element.findall("DataArray"):
-                out[array.get("Name")] = _data_array_values(array, name)
+                out[array.get("Name")] = _data_array_values(array, name, appended)
         return out
 
     polygons = []
@@ -255,8 +332,8 @@ def read_vtp(path):
     if polys is not None:
         cells = {a.get("Name"): a for a in polys.findall("DataArray")}
         if "connectivity" in cells and "offsets" in cells:
-            connectivity = _data_array_values(cells["connectivity"], name).astype(int)
-            offsets = _data_array_values(cells["offsets"], name).astype(int)
+            connectivity = _data_array_values(cells["connectivity"], name, appended).astype(int)
+            offsets = _data_array_values(cells["offsets"], name, appended).astype(int)
             begin = 0
             for end in offsets:
                 if end < begin + 3 or end > connectivity.size:
