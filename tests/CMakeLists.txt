@@ -32,3 +32,16 @@ target_compile_definitions(hfdem_regression_tests PRIVATE HFDEM_SOURCE_DIR="${CM
 add_dependencies(hfdem_regression_tests hfdem)
 gtest_discover_tests(hfdem_regression_tests PROPERTIES LABELS regression DISCOVERY_TIMEOUT 60)
 
+
+# Tier "validation": the snapshot files of a run read back with VTK's own readers
+# (tests/vtk, pytest; Debian python3-vtk9), binary and --ascii-vtk, against the run's CSV
+# files. Reported as skipped where /usr/bin/python3 has no vtk module.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME vtk_files_read_by_vtk
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider -rs
+                   ${CMAKE_CURRENT_SOURCE_DIR}/vtk)
+  set_tests_properties(vtk_files_read_by_vtk PROPERTIES
+    LABELS validation
+    ENVIRONMENT "HFDEM_BINARY=$<TARGET_FILE:hfdem>;HFDEM_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+    SKIP_REGULAR_EXPRESSION "python3-vtk9 is not installed")
+endif()
