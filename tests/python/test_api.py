@@ -208,8 +208,11 @@ class BuiltSpecimen(unittest.TestCase):
                     os.path.join(tmp, "state.bin"))
             sim.snapshot(tmp, "after_300_steps")
             self.assertTrue(os.path.exists(os.path.join(tmp, "snapshots.pvd")))
-            self.assertTrue(os.path.exists(os.path.join(tmp, "snapshots",
-                                                        "after_300_steps_particles.vtp")))
+            particles = pathlib.Path(tmp, "snapshots", "after_300_steps_particles.vtp")
+            self.assertIn(b'compressor="vtkZLibDataCompressor"', particles.read_bytes())
+            sim.snapshot(tmp, "after_300_steps", ascii_vtk=True)  # the same files, as text
+            self.assertIn(b'format="ascii"', particles.read_bytes())
+            self.assertNotIn(b"<AppendedData", particles.read_bytes())
 
 
 class Interrupt(unittest.TestCase):
