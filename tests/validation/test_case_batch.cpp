@@ -181,6 +181,10 @@ TEST(CaseBatchCli, TwoTinyCasesRunTwoAtATimeThenAreSkipped) {
         const auto summary = nlohmann::json::parse(read(out / name / "summary.json"));
         EXPECT_EQ(summary["threads"], 1);
     }
+    // The snapshots are binary unless --ascii-vtk is given.
+    EXPECT_NE(read(out / "tiny-1" / "snapshots" / "final_particles.vtp")
+                  .find("compressor=\"vtkZLibDataCompressor\""),
+              std::string::npos);
     // The one input that differs between the two cases (the seed) is a column.
     const auto csv = lines(read(out / "comparison.csv"));
     ASSERT_EQ(csv.size(), 3u) << read(out / "comparison.csv");
@@ -306,6 +310,19 @@ TEST(CaseBatchCli, AFailedCaseIsInTheTableWithItsFailure) {
     EXPECT_EQ(csv[1].rfind("broken,failed,", 0), 0u) << csv[1];
     EXPECT_NE(csv[1].find("exit 2"), std::string::npos) << csv[1];
     EXPECT_NE(csv[1].find("missing required key"), std::string::npos) << csv[1];
+}
+
+// --ascii-vtk reaches the child runs: their snapshots are text, not binary.
+TEST(CaseBatchCli, AsciiVtkIsPassedToTheRuns) {
+    const fs::path dir = hfdem::test::scratch_directory("case-batch", "ascii-vtk");
+    write(dir / "cases" / "tiny-1.toml", tiny_hydrofrac(1));
+    const fs::path out = dir / "out";
+    const Outcome o = run_hfdem("cases --quiet --ascii-vtk --out " + out.string() +
+                                " --cases-dir " + (dir / "cases").string());
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    const std::string particles = read(out / "tiny-1" / "snapshots" / "final_particles.vtp");
+    EXPECT_NE(particles.find("format=\"ascii\""), std::string::npos);
+    EXPECT_EQ(particles.find("<AppendedData"), std::string::npos);
 }
 
 TEST(CaseBatchCli, UnknownOnlyNameFailsWithTheList) {
