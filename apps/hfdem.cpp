@@ -62,9 +62,14 @@ std::string set_arguments(const std::vector<std::string>& sets) {
     return out;
 }
 
+// How the snapshots' .vtp files hold their numbers (--ascii-vtk).
+hfdem::VtkEncoding vtk_encoding(bool ascii) {
+    return ascii ? hfdem::VtkEncoding::ascii : hfdem::VtkEncoding::binary;
+}
+
 int command_run(const std::string& case_file, const std::vector<std::string>& sets,
                 const std::string& out_dir, int threads, bool quiet, bool overwrite, bool resume,
-                bool plots, const hfdem::PlotOptions& plot_options) {
+                bool plots, const hfdem::PlotOptions& plot_options, bool ascii_vtk) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file, case_overrides(sets));
     hfdem::CaseRunRequest request;
     request.out_dir = out_dir;
@@ -72,13 +77,15 @@ int command_run(const std::string& case_file, const std::vector<std::string>& se
     request.quiet = quiet;
     request.mode = hfdem::output_mode(resume, overwrite);
     request.case_label = case_file;
+    request.vtk_encoding = vtk_encoding(ascii_vtk);
     const hfdem::ScenarioResult result = hfdem::run_case_into_directory(config, request);
     if (result.stop_signal != 0) {
         const std::string reason = result.summary["stop_reason"].get<std::string>();
         std::cerr << fmt::format("hfdem: {}: wrote the checkpoint {} and a partial report to {}; "
-                                 "continue with: hfdem run {}{} --out {} --resume\n",
+                                 "continue with: hfdem run {}{} --out {} --resume{}\n",
                                  reason, (request.out_dir / hfdem::checkpoint_file_name).string(),
-                                 out_dir, case_file, set_arguments(sets), out_dir);
+                                 out_dir, case_file, set_arguments(sets), out_dir,
+                                 ascii_vtk ? " --ascii-vtk" : "");
         return 128 + result.stop_signal;
     }
     if (!quiet)
@@ -157,7 +164,7 @@ int command_pack(const std::string& case_file, const std::string& out_dir, bool 
 
 int command_calibrate_permeability(const std::string& case_file, const std::string& out_dir,
                                    const hfdem::PermeabilityCalibrationOptions& calibration,
-                                   int threads, bool quiet, bool overwrite) {
+                                   int threads, bool quiet, bool overwrite, bool ascii_vtk) {
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
     hfdem::check_permeability_calibration(config, calibration);
     hfdem::validate_case_with_specimen(config); // before anything is written
@@ -168,6 +175,7 @@ int command_calibrate_permeability(const std::string& case_file, const std::stri
     options.threads = threads;
     options.stop_signal = hfdem::requested_stop_signal;
     options.output_dir = out_dir; // each trial's snapshots; the last trial's stay
+    options.vtk_encoding = vtk_encoding(ascii_vtk);
     int count = 0;
     const auto progress = [&](const hfdem::CalibrationIteration& step) {
         if (!quiet)
@@ -220,6 +228,7 @@ struct CasesArguments {
     bool quiet = false;
     bool mpi = false;        // over the ranks of an MPI job (mpirun -n K hfdem cases --mpi)
     std::string slurm_array; // write this Slurm job-array script instead of running
+    bool ascii_vtk = false;
 };
 
 // OUT/comparison.md and comparison.csv over `cases`, the table on stdout.
@@ -241,13 +250,14 @@ enum class BatchPlace { here, mpi_ranks };
 // the table and reports; the other ranks exit 0.
 int run_batch_with_table(const std::vector<hfdem::BatchCase>& cases,
                          const std::filesystem::path& out, int jobs, int threads, bool quiet,
-                         BatchPlace place = BatchPlace::here) {
+                         bool ascii_vtk, BatchPlace place = BatchPlace::here) {
     hfdem::install_stop_signal_handlers();
     hfdem::BatchOptions options;
     options.program = std::filesystem::read_symlink("/proc/self/exe");
     options.out_dir = out;
     options.jobs = jobs;
     options.quiet = quiet;
+    options.ascii_vtk = ascii_vtk;
     options.stop_signal = hfdem::requested_stop_signal;
     hfdem::BatchOutcome outcome;
     if (place == BatchPlace::mpi_ranks) {
@@ -279,6 +289,7 @@ int write_slurm_array(const CasesArguments& a, const std::vector<hfdem::BatchCas
     request.cases = cases;
     request.threads = a.threads > 0 ? a.threads : 1;
     request.quiet = a.quiet;
+    request.ascii_vtk = a.ascii_vtk;
     const auto ordered = hfdem::write_slurm_array_script(request);
     std::cerr << fmt::format("wrote {}: a Slurm job array of {} case(s), {} first; submit it "
                              "with: sbatch {}\n",
@@ -294,7 +305,7 @@ int command_cases(const CasesArguments& a) {
             hfdem::select_cases(hfdem::list_cases(a.cases_dir), hfdem::split_case_names(a.only));
         if (!a.slurm_array.empty())
             return write_slurm_array(a, cases);
-        return run_batch_with_table(cases, out, a.jobs, a.threads, a.quiet,
+        return run_batch_with_table(cases, out, a.jobs, a.threads, a.quiet, a.ascii_vtk,
                                     a.mpi ? BatchPlace::mpi_ranks : BatchPlace::here);
     }
     std::vector<hfdem::BatchCase> found;
@@ -314,6 +325,7 @@ struct SweepArguments {
     int jobs = 1;
     int threads = 0;
     bool quiet = false;
+    bool ascii_vtk = false;
 };
 
 int command_sweep(const SweepArguments& a) {
@@ -329,7 +341,7 @@ int command_sweep(const SweepArguments& a) {
     if (!a.quiet)
         std::cerr << fmt::format("hfdem sweep: {} cases in {}\n", batch.size(),
                                  (out / "cases").string());
-    return run_batch_with_table(batch, out, a.jobs, a.threads, a.quiet);
+    return run_batch_with_table(batch, out, a.jobs, a.threads, a.quiet, a.ascii_vtk);
 }
 
 } // namespace
@@ -342,11 +354,14 @@ int main(int argc, char** argv) {
     std::string case_file, out_dir;
     std::vector<std::string> sets; // --set KEY=VALUE
     int threads = 1;
-    bool quiet = false, overwrite = false, resume = false, no_plots = false;
+    bool quiet = false, overwrite = false, resume = false, no_plots = false, ascii_vtk = false;
     std::string plot_format_text = hfdem::default_plot_format;
     bool no_titles = false;
     const std::string format_help = "comma-separated: png, pdf, svg (e.g. pdf,png)";
     const std::string no_titles_help = "figures without titles (for a paper's own captions)";
+    const std::string ascii_vtk_help =
+        "write the ParaView snapshots (snapshots/*.vtp) as text instead of zlib-compressed "
+        "binary (docs/paraview.md); the results are the same";
 
     auto* run = app.add_subcommand("run", "run the scenario of a case file");
     run->add_option("case", case_file, "case file (TOML)")->required();
@@ -372,6 +387,7 @@ int main(int argc, char** argv) {
         ->excludes(run_no_plots)
         ->capture_default_str();
     run->add_flag("--plot-no-titles", no_titles, no_titles_help)->excludes(run_no_plots);
+    run->add_flag("--ascii-vtk", ascii_vtk, ascii_vtk_help);
 
     auto* plot = app.add_subcommand("plot", "make the figures of a finished run in DIR/figures");
     plot->add_option("dir", out_dir, "the run's output directory")
@@ -420,6 +436,7 @@ int main(int argc, char** argv) {
     calibrate_permeability->add_option("--threads", threads, "OpenMP threads")
         ->check(CLI::Range(1, 1024));
     calibrate_permeability->add_flag("--quiet", quiet, "no progress lines on stderr");
+    calibrate_permeability->add_flag("--ascii-vtk", ascii_vtk, ascii_vtk_help);
 
     CasesArguments cases_args;
     auto* cases = app.add_subcommand(
@@ -457,6 +474,7 @@ int main(int argc, char** argv) {
         ->excludes(cases_table_only)
         ->excludes(cases_mpi);
     cases->add_flag("--quiet", cases_args.quiet, "no progress lines on stderr (passed on)");
+    cases->add_flag("--ascii-vtk", cases_args.ascii_vtk, ascii_vtk_help + " (passed on)");
 
     SweepArguments sweep_args;
     auto* sweep = app.add_subcommand(
@@ -480,6 +498,7 @@ int main(int argc, char** argv) {
                      "OpenMP threads of each case (default: 1 when --jobs > 1, else all)")
         ->check(CLI::Range(1, 1024));
     sweep->add_flag("--quiet", sweep_args.quiet, "no progress lines on stderr (passed on)");
+    sweep->add_flag("--ascii-vtk", sweep_args.ascii_vtk, ascii_vtk_help + " (passed on)");
 
     CLI11_PARSE(app, argc, argv);
     try {
@@ -489,7 +508,7 @@ int main(int argc, char** argv) {
         plot_options.titles = !no_titles;
         if (run->parsed())
             return command_run(case_file, sets, out_dir, threads, quiet, overwrite, resume,
-                               !no_plots, plot_options);
+                               !no_plots, plot_options, ascii_vtk);
         if (plot->parsed())
             return command_plot(out_dir, plot_options);
         if (check->parsed())
@@ -498,7 +517,7 @@ int main(int argc, char** argv) {
             return command_pack(case_file, out_dir, overwrite);
         if (calibrate_permeability->parsed())
             return command_calibrate_permeability(case_file, out_dir, calibration, threads, quiet,
-                                                  overwrite);
+                                                  overwrite, ascii_vtk);
         if (cases->parsed())
             return command_cases(cases_args);
         if (sweep->parsed())

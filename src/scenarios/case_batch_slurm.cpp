@@ -35,7 +35,8 @@ std::string slurm_array_script(const SlurmArrayRequest& r) {
     for (const BatchCase& c : r.cases)
         names += "    " + shell_quoted(c.name) + "\n";
     const std::string lock = quoted_path(r.out_dir / ".comparison.lock");
-    const std::string quiet = r.quiet ? " --quiet" : "";
+    const std::string quiet =
+        std::string(r.quiet ? " --quiet" : "") + (r.ascii_vtk ? " --ascii-vtk" : "");
     return fmt::format(
         R"(#!/bin/bash
 # A Slurm job array of hfdem cases, written by `hfdem cases --slurm-array`

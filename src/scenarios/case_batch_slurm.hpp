@@ -24,7 +24,8 @@ struct SlurmArrayRequest {
     std::vector<BatchCase> cases;    // the selected cases (the order is the script's)
     // #SBATCH --cpus-per-task, and the tasks' --threads where SLURM_CPUS_PER_TASK is unset.
     int threads = 1;
-    bool quiet = false; // --quiet for the tasks
+    bool quiet = false;     // --quiet for the tasks
+    bool ascii_vtk = false; // --ascii-vtk for the tasks
 };
 
 // The folder of the tasks' Slurm logs: OUT/slurm (Slurm does not create it).
