@@ -35,7 +35,7 @@ std::string slurm_array_script(const SlurmArrayRequest& r) {
     for (const BatchCase& c : r.cases)
         names += "    " + shell_quoted(c.name) + "\n";
     const std::string lock = quoted_path(r.out_dir / ".comparison.lock");
-    const std::string quiet =
+    const std::string task_flags =
         std::string(r.quiet ? " --quiet" : "") + (r.ascii_vtk ? " --ascii-vtk" : "");
     return fmt::format(
         R"(#!/bin/bash
@@ -73,7 +73,7 @@ fi
 name=${{cases[$task]}}
 
 {program} cases --out {out} --cases-dir {cases_dir} --only "$name" \
-    --threads "${{SLURM_CPUS_PER_TASK:-{threads}}}"{quiet}
+    --threads "${{SLURM_CPUS_PER_TASK:-{threads}}}"{task_flags}
 status=$?
 # One task at a time rebuilds the table, each after its own case's files are written.
 if command -v flock >/dev/null; then
@@ -88,7 +88,7 @@ exit $status
         fmt::arg("last", r.cases.size() - 1), fmt::arg("threads", r.threads),
         fmt::arg("log_pattern", plain_path(slurm_log_directory(r.out_dir) / "%x-%A_%a.log")),
         fmt::arg("names", names), fmt::arg("program", program),
-        fmt::arg("cases_dir", quoted_path(r.cases_dir)), fmt::arg("quiet", quiet),
+        fmt::arg("cases_dir", quoted_path(r.cases_dir)), fmt::arg("task_flags", task_flags),
         fmt::arg("lock", lock));
 }
 
