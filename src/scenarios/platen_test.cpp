@@ -283,10 +283,12 @@ ScenarioResult run_ucs(const CaseConfig& config, const RunOptions& options) {
     Summary s;
     s.json() = std::move(run.result.summary);
     s.quantity("ucs", run.samples[run.peak_index].axial_stress, unit::mpa);
-    s.quantity("young_modulus", fit.valid ? std::optional(fit.young_modulus) : std::nullopt,
-               unit::gpa);
-    s.value("poisson_ratio", fit.valid ? nlohmann::ordered_json(fit.poisson_ratio)
-                                       : nlohmann::ordered_json(nullptr));
+    // The specimen's measured (macroscopic) constants, named apart from the case's
+    // particle modulus rock.young_modulus_gpa (E_p) and rock.poisson_ratio (nu_p).
+    s.quantity("specimen_young_modulus",
+               fit.valid ? std::optional(fit.young_modulus) : std::nullopt, unit::gpa);
+    s.value("specimen_poisson_ratio", fit.valid ? nlohmann::ordered_json(fit.poisson_ratio)
+                                                : nlohmann::ordered_json(nullptr));
     s.value("elastic_fit_range", nlohmann::ordered_json::array({config.loading.elastic_fit_low,
                                                                 config.loading.elastic_fit_high}));
     run.result.summary = std::move(s.json());

@@ -65,9 +65,10 @@ TEST(Cli, RunWritesTheReportAndRefusesANonEmptyDirectory) {
         EXPECT_TRUE(fs::exists(dir / "out" / name)) << name;
     nlohmann::json summary;
     std::ifstream(dir / "out" / "summary.json") >> summary;
-    for (const char* key : {"scenario", "particles", "bonds", "porosity", "steps", "time_step_s",
-                            "simulated_time_s", "wall_time_s", "threads", "ucs_mpa",
-                            "young_modulus_gpa", "poisson_ratio", "cracks_tensile", "cracks_shear"})
+    for (const char* key :
+         {"scenario", "particles", "bonds", "porosity", "steps", "time_step_s", "simulated_time_s",
+          "wall_time_s", "threads", "ucs_mpa", "specimen_young_modulus_gpa",
+          "specimen_poisson_ratio", "cracks_tensile", "cracks_shear"})
         EXPECT_TRUE(summary.contains(key)) << key;
     EXPECT_EQ(summary["scenario"], "ucs");
 
