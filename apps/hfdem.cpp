@@ -326,6 +326,7 @@ struct SweepArguments {
     int threads = 0;
     bool quiet = false;
     bool ascii_vtk = false;
+    bool mpi = false; // over the ranks of an MPI job, as hfdem cases --mpi
 };
 
 int command_sweep(const SweepArguments& a) {
@@ -337,11 +338,14 @@ int command_sweep(const SweepArguments& a) {
                                           a.one_at_a_time ? hfdem::SweepDesign::one_at_a_time
                                                           : hfdem::SweepDesign::factorial);
     const std::filesystem::path out = a.out_dir;
+    // Under --mpi every rank writes the same case files (atomically, the same bytes)
+    // before the batch starts, so a rank never runs a case whose file it has not seen.
     const auto batch = hfdem::write_sweep_cases(base, cases, out / "cases");
-    if (!a.quiet)
+    if (!a.quiet && !a.mpi) // over MPI the ranks' batch lines say it, once
         std::cerr << fmt::format("hfdem sweep: {} cases in {}\n", batch.size(),
                                  (out / "cases").string());
-    return run_batch_with_table(batch, out, a.jobs, a.threads, a.quiet, a.ascii_vtk);
+    return run_batch_with_table(batch, out, a.jobs, a.threads, a.quiet, a.ascii_vtk,
+                                a.mpi ? BatchPlace::mpi_ranks : BatchPlace::here);
 }
 
 } // namespace
@@ -492,7 +496,13 @@ int main(int argc, char** argv) {
     sweep->add_flag("--one-at-a-time", sweep_args.one_at_a_time,
                     "the base case and each value of each key alone, instead of every combination");
     sweep->add_option("--out", sweep_args.out_dir, "output directory of the study")->required();
-    sweep->add_option("--jobs", sweep_args.jobs, "cases run at a time")->check(CLI::Range(1, 1024));
+    auto* sweep_jobs = sweep->add_option("--jobs", sweep_args.jobs, "cases run at a time")
+                           ->check(CLI::Range(1, 1024));
+    sweep
+        ->add_flag("--mpi", sweep_args.mpi,
+                   "run the study over the ranks of an MPI job, as hfdem cases --mpi "
+                   "(mpirun -n K hfdem sweep ... --mpi; docs/long-runs.md)")
+        ->excludes(sweep_jobs);
     sweep
         ->add_option("--threads", sweep_args.threads,
                      "OpenMP threads of each case (default: 1 when --jobs > 1, else all)")

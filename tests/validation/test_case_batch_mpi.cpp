@@ -233,6 +233,40 @@ TEST(CaseBatchMpi, ThreeRanksGiveTheSerialBatchsResults) {
 #endif
 }
 
+// hfdem sweep --mpi: the study's cases over two ranks end with the serial sweep's
+// results and table.
+TEST(CaseBatchMpi, ASweepOverTwoRanksGivesTheSerialSweepsResults) {
+#ifndef HFDEM_MPIEXEC
+    GTEST_SKIP() << "hfdem built without MPI (HFDEM_MPI, docs/long-runs.md)";
+#else
+    const fs::path dir = hfdem::test::scratch_directory("case-batch-mpi", "sweep");
+    write(dir / "tiny.toml", tiny_case(4, 24.0, "max_time_s = 0.001\n"));
+    const std::string sweep = "sweep " + (dir / "tiny.toml").string() +
+                              " --vary fluid.viscosity_pa_s=0.0001,0.01 --threads 1 --quiet";
+    const Outcome serial =
+        run_shell(environment + HFDEM_BINARY + " " + sweep + " --out " + (dir / "serial").string());
+    ASSERT_EQ(serial.exit_code, 0) << serial.output;
+    const Outcome mpi = run_shell(mpirun(2, sweep + " --mpi --out " + (dir / "mpi").string()));
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.output;
+    std::size_t cases = 0;
+    for (const auto& entry : fs::directory_iterator(dir / "serial" / "cases")) {
+        const std::string name = entry.path().stem().string();
+        SCOPED_TRACE(name);
+        ++cases;
+        EXPECT_EQ(read(dir / "mpi" / "cases" / (name + ".toml")), read(entry.path()));
+        EXPECT_TRUE(hfdem::case_finished(dir / "mpi" / name));
+        expect_same_case(dir / "mpi" / name, dir / "serial" / name);
+    }
+    EXPECT_EQ(cases, 2u);
+    EXPECT_EQ(untimed_table(dir / "mpi"), untimed_table(dir / "serial"));
+    // --jobs belongs to the serial batch.
+    const Outcome both = run_shell(environment + HFDEM_BINARY + " " + sweep +
+                                   " --mpi --jobs 2 --out " + (dir / "refused").string());
+    EXPECT_NE(both.exit_code, 0);
+    EXPECT_NE(both.output.find("--jobs"), std::string::npos) << both.output;
+#endif
+}
+
 TEST(CaseBatchMpi, AnInterruptedBatchResumesItsUnfinishedCase) {
 #ifndef HFDEM_MPIEXEC
     GTEST_SKIP() << "hfdem built without MPI (HFDEM_MPI, docs/long-runs.md)";
