@@ -12,12 +12,19 @@ each format of --format (default png; e.g. --format pdf,png),
     stress_maps.png                 maximum principal stress maps (e)
     particle_size_distribution.png  cumulative particle-size curves (f)
 
+for a hydraulic fracturing run, and for a platen test (summary.json scenario "ucs" or
+"brazilian": no borehole, no injection) fracture.png, particle_size_distribution.png and
+
+    stress_strain.png               stress against strain, the peak, the elastic fit
+    cracks_vs_strain.png            cumulative cracks and crack energy against strain
+
 --no-titles leaves the titles off (for a paper, whose captions say it); the axis
 labels, legends and the stress maps' panel labels stay.
 
-A figure whose input files are absent (a UCS run has no borehole pressure) is skipped
-with one line on stderr. A malformed input file is an error: the message names the
-file (and the column), the other figures are still made, and the exit code is 1.
+A figure whose input files are absent (a run without particles.csv has no crack map)
+is skipped with one line on stderr; a figure of another scenario is not tried. A
+malformed input file is an error: the message names the file (and the column), the
+other figures are still made, and the exit code is 1.
 Every message goes to stderr; stdout stays free for the caller. docs/figures.md
 describes the figures. Needs Python 3, numpy and matplotlib (Debian: python3-numpy,
 python3-matplotlib; scripts/install-dependencies.sh installs them).
@@ -373,8 +380,9 @@ class Geometry:
     radius there, so a circle no larger than the largest particle radius means 'no
     borehole'."""
 
-    def __init__(self, x, y, radius, source):
+    def __init__(self, x, y, radius, source, disc=False):
         self.source = source  # what the outline is, for a figure's caption
+        self.disc = disc  # a Brazilian disc: its outline is the circle in the extent
         self.x0 = float(np.min(x - radius))
         self.x1 = float(np.max(x + radius))
         self.y0 = float(np.min(y - radius))
@@ -385,6 +393,11 @@ class Geometry:
         self.borehole_radius = free if free > float(np.max(radius)) else None
 
     def draw(self, axes, with_borehole=True):
+        if self.disc:
+            diameter = 0.5 * ((self.x1 - self.x0) + (self.y1 - self.y0))
+            axes.add_patch(Circle((self.cx, self.cy), 0.5 * diameter, fill=False,
+                                  edgecolor="black", linewidth=1.0))
+            return
         axes.add_patch(
             Rectangle(
                 (self.x0, self.y0),
@@ -437,17 +450,19 @@ def snapshot_particles(snapshots, label):
     return None
 
 
-def run_geometry(run_dir, snapshots):
+def run_geometry(run_dir, snapshots, disc=False):
     """The geometry before loading changed it (the before_injection snapshot), else from
-    the final particles.csv; None when neither exists."""
+    the final particles.csv; None when neither exists. `disc`: a Brazilian disc's
+    outline, a circle."""
     particles = snapshot_particles(snapshots, "before_injection")
     if particles is not None:
-        return Geometry(*particles, "specimen outline before injection")
+        return Geometry(*particles, "specimen outline before injection", disc)
     try:
         particles = read_particles(run_dir)
     except MissingInput:
         return None
-    return Geometry(*particles, "extent of the final particles")
+    source = "extent of the final particles"
+    return Geometry(*particles, ("disc in the " + source) if disc else source, disc)
 
 
 # ---------------------------------------------------------------------------------------
@@ -612,7 +627,11 @@ def figure_fracture(context):
     mode_legend = axes.legend(handles=mode_handles, loc="upper left", bbox_to_anchor=(1.02, 1.0),
                               title="crack mode", fontsize=8, title_fontsize=8)
     if largest > 0:
+        # Kept when the next legend replaces it, and unclipped: an artist added to the
+        # axes is clipped to them, which takes it out of the tight bounding box of the
+        # saved figure, and a long count (tensile (1756)) was then cut off at its edge.
         axes.add_artist(mode_legend)
+        mode_legend.set_clip_on(False)
         handles = []
         for fraction in (1.0, 0.5, 0.1):
             energy = round_significant(fraction * largest)
@@ -1073,8 +1092,234 @@ def figure_particle_sizes(context):
     return figure
 
 
-# The figures, by the stem of their file names.
-FIGURES = (
+# ---------------------------------------------------------------------------------------
+# The figures of a platen test (UCS, Brazilian): the lab's stress-strain curve and the
+# cracking against strain, in place of the hydrofrac figures' time axes.
+
+PLATEN_SCENARIOS = ("ucs", "brazilian")
+# Strains are shown in units of 10^-3: then a slope in MPa per unit is in GPa.
+STRAIN_UNIT = 1.0e-3
+
+
+def read_platen_series(context, *columns):
+    """The columns of the platen test's timeseries.csv that a figure reads, as arrays by
+    name: of time_s, axial_strain, lateral_strain, platen_force_n, axial_stress_mpa
+    (strains compression positive axially, extension positive laterally, as the recorder
+    writes them)."""
+    table = context.timeseries()
+    table.require(*columns)
+    if len(table) == 0:
+        raise MissingInput("rows in timeseries.csv (it has its header only)")
+    return {column: table.numbers(column) for column in columns}
+
+
+def elastic_fit_range(summary):
+    """summary.json's elastic_fit_range: the (low, high) fractions of the peak stress
+    between which hfdem measured E and nu."""
+    value = summary.get("elastic_fit_range")
+    if value is None:
+        return None
+    if (not isinstance(value, list) or len(value) != 2
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+            or not 0.0 <= value[0] < value[1] <= 1.0):
+        raise InputError("summary.json: 'elastic_fit_range' is {!r}, expected [low, high] "
+                         "with 0 <= low < high <= 1".format(value))
+    return float(value[0]), float(value[1])
+
+
+def first_crossing(stress, strain, level, end):
+    """The strain where the stress first rises through `level` before row `end`, by
+    linear interpolation: where hfdem's elastic fit (fit_elastic) took its ends."""
+    for k in range(1, min(end, stress.size - 1) + 1):
+        if stress[k - 1] < level <= stress[k]:
+            f = (level - stress[k - 1]) / (stress[k] - stress[k - 1])
+            return strain[k - 1] + f * (strain[k] - strain[k - 1])
+    return None
+
+
+def draw_elastic_secant(axes, series, peak_row, summary):
+    """The secant of the elastic fit over elastic_fit_range, on the axial and on the
+    lateral curve, with E and nu of summary.json in the legend. The lines go through
+    the curve's points at the low end of the range with summary.json's slopes (E, and
+    E / nu laterally), so they show the values reported, not a fit of their own."""
+    young = summary_number(summary, "specimen_young_modulus_gpa")
+    poisson = summary_number(summary, "specimen_poisson_ratio")
+    fit_range = elastic_fit_range(summary)
+    if young is None or fit_range is None:
+        return
+    constants = "E = {:.3g} GPa, $\\nu$ = {}".format(
+        young, "{:.3g}".format(poisson) if poisson is not None else "not measured")
+    stress = series["axial_stress_mpa"]
+    peak = stress[peak_row]
+    low, high = (fraction * peak for fraction in fit_range)
+    axial = series["axial_strain"] / STRAIN_UNIT
+    lateral = -series["lateral_strain"] / STRAIN_UNIT  # extension to the left
+    levels = np.array([low, high])
+    axial_lo = first_crossing(stress, axial, low, peak_row)
+    if axial_lo is None:
+        return
+    # Slope in MPa per 10^-3 strain = E in GPa.
+    axes.plot(axial_lo + (levels - low) / young, levels, color="tab:orange", linewidth=2.2,
+              alpha=0.8, label="elastic fit (secant, {:.0f}-{:.0f} % of the peak):\n{}".format(
+                  100 * fit_range[0], 100 * fit_range[1], constants))
+    lateral_lo = first_crossing(stress, lateral, low, peak_row)
+    if poisson is not None and poisson > 0 and lateral_lo is not None:
+        # Laterally the slope is E / nu, to the left.
+        axes.plot(lateral_lo - (levels - low) * poisson / young, levels, color="tab:orange",
+                  linewidth=2.2, alpha=0.8)
+
+
+def limit_lateral_view(axes, axial, lateral, peak_row):
+    """Keeps the left (lateral) side of the view to what shows the test: the lateral
+    gauge rides on the edge particles, which spall off after the peak and can carry it
+    tens of times past the axial strain, squeezing the curves that matter into a line.
+    The view reaches as far left as the axial strain reaches right, or the lateral strain
+    up to the peak, whichever is more; True when the curve goes past it."""
+    reach = max(float(np.max(axial)), 1.2 * float(-np.min(lateral[: peak_row + 1])))
+    right = float(np.max(axial))
+    margin = 0.04 * (reach + right)
+    if float(np.min(lateral)) >= -reach:
+        return False
+    axes.set_xlim(-reach - margin, right + margin)
+    return True
+
+
+def ucs_stress_strain(context, axes, series):
+    """Axial stress against axial strain (right) and lateral strain (left, negative),
+    the peak marked with the UCS, the elastic secant with E and nu."""
+    summary = context.summary
+    stress = series["axial_stress_mpa"]
+    axial = series["axial_strain"] / STRAIN_UNIT
+    lateral = -series["lateral_strain"] / STRAIN_UNIT
+    peak_row = int(np.argmax(stress))
+    ucs = summary_number(summary, "ucs_mpa")
+    ucs = stress[peak_row] if ucs is None else ucs
+    axes.plot(axial, stress, color="black", linewidth=1.3, label="axial strain")
+    axes.plot(lateral, stress, color="tab:blue", linewidth=1.3, linestyle="--",
+              label="lateral strain")
+    axes.plot([axial[peak_row], lateral[peak_row]], [stress[peak_row]] * 2, marker="v",
+              markersize=9, linestyle="none", markerfacecolor="tab:purple",
+              markeredgecolor="black", label="peak: UCS = {:.1f} MPa".format(ucs))
+    axes.annotate("UCS = {:.1f} MPa".format(ucs), (axial[peak_row], stress[peak_row]),
+                  xytext=(0, 9), textcoords="offset points", ha="center", fontsize=9)
+    draw_elastic_secant(axes, series, peak_row, summary)
+    axes.axvline(0.0, color="0.4", linewidth=0.8)
+    clipped = limit_lateral_view(axes, axial, lateral, peak_row)
+    axes.set_xlabel("strain ($10^{-3}$): lateral (extension) left, axial (shortening) right")
+    axes.set_ylabel("axial stress (MPa)")
+    return ("Uniaxial compression: axial stress against axial and lateral strain"
+            + ("\n(lateral strain after the peak clipped at the left edge)" if clipped else ""))
+
+
+def brazilian_nominal_stress(summary, force):
+    """The nominal tensile stress 2F/(pi d t) (MPa) of each platen force, with d t from
+    summary.json's tensile_strength_mpa and peak_platen_force_n (sigma_t is that of the
+    peak force); None when either is absent."""
+    sigma_t = summary_number(summary, "tensile_strength_mpa")
+    peak_force = summary_number(summary, "peak_platen_force_n")
+    if sigma_t is None or not peak_force:
+        return None
+    return force * (sigma_t / peak_force)
+
+
+def brazilian_stress_strain(context, axes, series):
+    """The nominal tensile stress 2F/(pi d t) (else the platen force) against the axial
+    strain, the peak marked with sigma_t."""
+    summary = context.summary
+    force = series["platen_force_n"]
+    axial = series["axial_strain"] / STRAIN_UNIT
+    peak_row = int(np.argmax(force))
+    stress = brazilian_nominal_stress(summary, force)
+    if stress is not None:
+        values, quantity, unit = stress, "nominal tensile stress $2F/(\\pi d t)$", "MPa"
+        peak_text = "$\\sigma_t$ = {:.2f} MPa".format(summary_number(summary,
+                                                                     "tensile_strength_mpa"))
+    else:
+        values, quantity, unit = force * 1e-3, "platen force", "kN"
+        peak_text = "peak force {:.3g} kN".format(force[peak_row] * 1e-3)
+    axes.plot(axial, values, color="black", linewidth=1.3, label=quantity)
+    axes.plot(axial[peak_row], values[peak_row], marker="v", markersize=9, linestyle="none",
+              markerfacecolor="tab:purple", markeredgecolor="black",
+              label="peak: " + peak_text)
+    axes.annotate(peak_text, (axial[peak_row], values[peak_row]), xytext=(0, 9),
+                  textcoords="offset points", ha="center", fontsize=9)
+    axes.set_xlabel("axial strain (platen displacement / diameter, $10^{-3}$)")
+    axes.set_ylabel("{} ({})".format(quantity, unit))
+    return "Brazilian test: {} against axial strain".format(quantity)
+
+
+def figure_stress_strain(context):
+    brazilian = context.summary.get("scenario") == "brazilian"
+    if brazilian:
+        series = read_platen_series(context, "axial_strain", "platen_force_n")
+    else:
+        series = read_platen_series(context, "axial_strain", "lateral_strain", "axial_stress_mpa")
+    figure = new_figure(context, 7.0, 5.4)
+    axes = figure.add_subplot()
+    if brazilian:
+        title = brazilian_stress_strain(context, axes, series)
+    else:
+        title = ucs_stress_strain(context, axes, series)
+    axes.set_ylim(0.0, 1.12 * axes.get_ylim()[1])  # room for the peak's label
+    axes.grid(True, linewidth=0.3)
+    # Below the axes: inside, it hid the post-peak curve of one run or another.
+    axes.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncols=2)
+    set_title(context, axes, title)
+    return figure
+
+
+def crack_strains(cracks, series):
+    """The axial strain at which each crack formed: its time interpolated in
+    timeseries.csv (the strain is sampled at the output interval, the cracks exactly)."""
+    return np.interp(cracks["time"], series["time_s"], series["axial_strain"]) / STRAIN_UNIT
+
+
+def cumulative_curve(at, weights, start, end):
+    """(x, y) of the step curve of the sum of the weights of the values `at` up to x,
+    from `start` (0) to `end` (the total)."""
+    order = np.argsort(at, kind="stable")
+    total = np.concatenate([[0.0], np.cumsum(weights[order])])
+    return np.concatenate([[start], at[order], [end]]), np.append(total, total[-1])
+
+
+def figure_cracks_vs_strain(context):
+    series = read_platen_series(context, "time_s", "axial_strain", "platen_force_n")
+    cracks = context.cracks()
+    strain = crack_strains(cracks, series)
+    first = float(series["axial_strain"][0] / STRAIN_UNIT)
+    last = float(np.max(series["axial_strain"]) / STRAIN_UNIT)
+    figure = new_figure(context, 7.0, 4.8)
+    axes = figure.add_subplot()
+    for style, selection in ((TENSILE_STYLE, cracks["tensile"]), (SHEAR_STYLE, ~cracks["tensile"])):
+        x, count = cumulative_curve(strain[selection], np.ones(strain[selection].size), first,
+                                    last)
+        axes.step(x, count, where="post", color=style["color"], linewidth=1.4,
+                  label="{} cracks ({})".format(style["label"], int(count[-1])))
+    axes.yaxis.set_major_locator(MaxNLocator(integer=True))  # a count
+    axes.set_ylim(bottom=0.0)
+    axes.set_xlabel("axial strain ($10^{-3}$)")
+    axes.set_ylabel("cumulative number of cracks")
+    twin = axes.twinx()
+    x, energy = cumulative_curve(strain, cracks["energy"], first, last)
+    line = twin.step(x, energy, where="post", color="tab:gray", linewidth=1.0, linestyle="--",
+                     label="crack energy (all, right axis)")[0]
+    twin.set_ylabel("cumulative crack energy (J)", color="tab:gray")
+    twin.tick_params(axis="y", colors="tab:gray")
+    twin.set_ylim(bottom=0.0)
+    peak_row = int(np.argmax(series["platen_force_n"]))
+    peak = axes.axvline(series["axial_strain"][peak_row] / STRAIN_UNIT, color="tab:purple",
+                        linewidth=1.0, linestyle="-.", label="peak stress")
+    axes.set_xlim(first, last)
+    axes.grid(True, linewidth=0.3)
+    handles = axes.get_legend_handles_labels()[0][:2] + [line, peak]
+    axes.legend(handles=handles, fontsize=8, loc="upper left")
+    set_title(context, axes, "Cracking against axial strain ({} cracks)".format(strain.size))
+    return figure
+
+
+# The figures, by the stem of their file names: those of a hydraulic fracturing run and
+# those of a platen test (UCS, Brazilian), which has no borehole nor injection.
+HYDROFRAC_FIGURES = (
     ("fracture", figure_fracture),
     ("crack_position_vs_time", figure_crack_position),
     ("borehole_pressure", figure_borehole_pressure),
@@ -1082,6 +1327,23 @@ FIGURES = (
     ("stress_maps", figure_stress_maps),
     ("particle_size_distribution", figure_particle_sizes),
 )
+PLATEN_FIGURES = (
+    ("fracture", figure_fracture),
+    ("stress_strain", figure_stress_strain),
+    ("cracks_vs_strain", figure_cracks_vs_strain),
+    ("particle_size_distribution", figure_particle_sizes),
+)
+ALL_FIGURES = HYDROFRAC_FIGURES + tuple(f for f in PLATEN_FIGURES if f not in HYDROFRAC_FIGURES)
+
+
+def figures_of(scenario):
+    """The figures of a run of `scenario` (summary.json); all of them, each made where
+    its inputs are, when the run does not say (no summary.json)."""
+    if scenario in PLATEN_SCENARIOS:
+        return PLATEN_FIGURES
+    if scenario == "hydrofrac":
+        return HYDROFRAC_FIGURES
+    return ALL_FIGURES
 
 
 class RunContext:
@@ -1119,7 +1381,8 @@ class RunContext:
         return self._once("particles", lambda: read_particles(self.run_dir))
 
     def geometry(self):
-        return self._once("geometry", lambda: run_geometry(self.run_dir, self.snapshots))
+        disc = self.summary.get("scenario") == "brazilian"
+        return self._once("geometry", lambda: run_geometry(self.run_dir, self.snapshots, disc))
 
     def injection_start(self):
         def read():
@@ -1150,8 +1413,15 @@ def make_figures(run_dir, quiet, formats=(DEFAULT_FORMAT,), titles=True):
         print("hfdem plot: error: {}".format(e), file=sys.stderr)
         return EXIT_BAD_INPUT
     directory = os.path.join(run_dir, FIGURES_DIRECTORY)
+    figures = figures_of(context.summary.get("scenario"))
+    # The other scenario's figures, of an earlier plotting (an older script), would look
+    # like figures of this run.
+    made_here = {stem for stem, _ in figures}
+    for stem, _ in ALL_FIGURES:
+        if stem not in made_here:
+            remove_stale(directory, stem)
     failed = 0
-    for stem, make in FIGURES:
+    for stem, make in figures:
         files = figure_files(stem, context.formats)
         try:
             figure = make(context)

@@ -1,8 +1,8 @@
 #pragma once
 
-// Tiny cases that run in a second or two. The UCS case (12 x 24 mm, r 0.5-1.0 mm,
-// mass-scaled) is for tests of the command line and of the run's guards, not of the
-// physics.
+// Tiny cases that run in a second or two. The UCS and Brazilian cases (12 x 24 mm and a
+// 14 mm disc, r 0.5-1.0 mm, mass-scaled) are for tests of the command line, the run's
+// guards and the figures, not of the physics.
 
 #include <string>
 
@@ -13,6 +13,21 @@ inline const std::string tiny_ucs = R"(scenario = "ucs"
 outline = "rectangle"
 width_mm = 12.0
 height_mm = 24.0
+radius_min_mm = 0.5
+radius_max_mm = 1.0
+[time]
+density_scaling = 100.0
+[loading]
+strain_rate_per_s = 3.0
+[output]
+interval_steps = 100
+)";
+
+// The Brazilian counterpart of tiny_ucs: a 14 mm disc, r 0.5-1.0 mm, mass-scaled.
+inline const std::string tiny_brazilian = R"(scenario = "brazilian"
+[specimen]
+outline = "disc"
+diameter_mm = 14.0
 radius_min_mm = 0.5
 radius_max_mm = 1.0
 [time]

@@ -362,27 +362,81 @@ TEST(Figures, WithoutBeforeInitiationTheLastSnapshotBeforeTheFirstCrackIsUsed) {
         << o.output;
 }
 
-TEST(Figures, UcsReportGivesOnlyItsFigures) {
+namespace {
+
+// A platen test (UCS, Brazilian) has no borehole nor injection: its figures are the
+// stress-strain curve and the cracking against strain, besides the crack map and the
+// particle sizes; the hydrofrac figures are not even attempted.
+const std::vector<std::string> platen_figures{"fracture", "stress_strain", "cracks_vs_strain",
+                                              "particle_size_distribution"};
+const std::vector<std::string> hydrofrac_only_figures{"crack_position_vs_time", "borehole_pressure",
+                                                      "domains_before_initiation", "stress_maps"};
+
+// A run of a tiny case without its figures, in DIR/out; DIR/out.
+fs::path tiny_run_without_figures(const std::string& name, const std::string& case_text) {
+    const fs::path dir = hfdem::test::scratch_directory("figures", name);
+    write(dir / "case.toml", case_text);
+    const fs::path out = dir / "out";
+    const Outcome o = run_hfdem("run " + (dir / "case.toml").string() + " --quiet --threads 1 " +
+                                "--no-plots --out " + out.string());
+    EXPECT_EQ(o.exit_code, 0) << o.output;
+    return out;
+}
+
+// `hfdem plot --format pdf,png` of a platen test's run directory gives its figures in both
+// formats, no hydrofrac figure, and no line about one; a hydrofrac figure of an earlier
+// plotting is removed.
+void expect_platen_figures(const fs::path& run) {
+    fs::create_directories(run / "figures");
+    write(run / "figures" / "crack_position_vs_time.png", "of an earlier plotting");
+    const Outcome o = run_hfdem("plot " + run.string() + " --format pdf,png");
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    for (const std::string& stem : platen_figures) {
+        expect_figure(run / "figures" / (stem + ".png"));
+        expect_document(run / "figures" / (stem + ".pdf"), "%PDF-");
+    }
+    for (const std::string& stem : hydrofrac_only_figures) {
+        for (const char* extension : {".png", ".pdf", ".svg"})
+            EXPECT_FALSE(fs::exists(run / "figures" / (stem + extension))) << stem << extension;
+        EXPECT_EQ(o.output.find(stem), std::string::npos) << o.output;
+    }
+    EXPECT_EQ(o.output.find("skipped"), std::string::npos) << o.output;
+    EXPECT_EQ(o.output.find("warning"), std::string::npos) << o.output;
+}
+
+} // namespace
+
+TEST(Figures, UcsRunGivesStressStrainAndCracksAgainstStrain) {
     REQUIRE_PLOTTING();
-    const fs::path dir = hfdem::test::scratch_directory("figures", "ucs");
+    expect_platen_figures(tiny_run_without_figures("ucs", hfdem::test::tiny_ucs));
+}
+
+TEST(Figures, BrazilianRunGivesStressStrainAndCracksAgainstStrain) {
+    REQUIRE_PLOTTING();
+    expect_platen_figures(tiny_run_without_figures("brazilian", hfdem::test::tiny_brazilian));
+}
+
+TEST(Figures, PlatenTimeseriesWithoutAColumnIsNamed) {
+    REQUIRE_PLOTTING();
+    const fs::path dir = hfdem::test::scratch_directory("figures", "ucs-column");
     write(dir / "summary.json", R"({"scenario": "ucs", "title": "Synthetic UCS run"})");
-    write(dir / "timeseries.csv", "step,time_s,axial_strain,axial_stress_mpa\n0,0,0,0\n"
-                                  "100,0.001,0.001,50\n200,0.002,0.002,80\n");
+    write(dir / "timeseries.csv", "step,time_s,axial_strain,platen_force_n,axial_stress_mpa\n"
+                                  "0,0,0,0,0\n100,0.001,0.001,5e5,50\n200,0.002,0.002,8e5,80\n");
     write(dir / "cracks.csv", hfdem::cracks_csv(synthetic_cracks(1.5e-3)));
     write(dir / "particles.csv", hfdem::particles_csv(synthetic_particles()));
     const Outcome o = run_hfdem("plot " + dir.string());
-    ASSERT_EQ(o.exit_code, 0) << o.output;
-    for (const char* name :
-         {"fracture.png", "crack_position_vs_time.png", "particle_size_distribution.png"})
-        expect_figure(dir / "figures" / name);
-    for (const char* name :
-         {"borehole_pressure.png", "domains_before_initiation.png", "stress_maps.png"}) {
-        EXPECT_FALSE(fs::exists(dir / "figures" / name)) << name;
-        // One line each, saying what it missed.
-        EXPECT_NE(o.output.find(std::string("skipped ") + name + ": missing"), std::string::npos)
-            << o.output;
-    }
-    EXPECT_NE(o.output.find("borehole_pressure_mpa"), std::string::npos) << o.output;
+    EXPECT_NE(o.exit_code, 0) << o.output;
+    EXPECT_NE(o.output.find("stress_strain.png not made: timeseries.csv: no column "
+                            "'lateral_strain'"),
+              std::string::npos)
+        << o.output;
+    // The other figures are still made (cracks_vs_strain does not read that column); no
+    // hydrofrac one is tried.
+    expect_figure(dir / "figures" / "cracks_vs_strain.png");
+    expect_figure(dir / "figures" / "fracture.png");
+    expect_figure(dir / "figures" / "particle_size_distribution.png");
+    for (const std::string& stem : hydrofrac_only_figures)
+        EXPECT_EQ(o.output.find(stem), std::string::npos) << o.output;
 }
 
 TEST(Figures, EmptyDirectoryIsNotAnError) {
