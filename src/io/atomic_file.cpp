@@ -1,9 +1,12 @@
 #include "io/atomic_file.hpp"
 
+#include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fcntl.h>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 #include <unistd.h>
 
@@ -16,8 +19,9 @@ std::runtime_error os_error(const std::string& what, const std::filesystem::path
 } // namespace
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+    static std::atomic<std::uint64_t> writes{0};
     std::filesystem::path temporary = path;
-    temporary += ".tmp";
+    temporary += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(writes++);
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0)
         throw os_error("cannot write", temporary);

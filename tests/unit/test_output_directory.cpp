@@ -5,12 +5,14 @@
 #include "io/output_directory.hpp"
 #include "io/plot_runner.hpp"
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -94,7 +96,35 @@ TEST(AtomicFile, ReplacesTheWholeFileAndLeavesNoTemporary) {
     std::stringstream text;
     text << in.rdbuf();
     EXPECT_EQ(text.str(), "second\n");
-    EXPECT_FALSE(fs::exists(dir / "a.txt.tmp"));
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1)
+        << "the temporary file is left";
     EXPECT_THROW(write_file_atomically(dir / "missing" / "a.txt", "x"), std::runtime_error);
+    fs::remove_all(dir);
+}
+
+TEST(AtomicFile, WritersOfTheSameFileAtOnceEachLeaveAWholeFile) {
+    // Two writers of one file at the same time (as the ranks of an MPI sweep write its
+    // case files): no write fails, and the file is one of the two texts, whole.
+    const fs::path dir = scratch("atomic-concurrent");
+    const std::string a(100000, 'a'), b(50000, 'b');
+    std::atomic<int> failures{0};
+    const auto writer = [&](const std::string& text) {
+        for (int k = 0; k < 200; ++k) {
+            try {
+                write_file_atomically(dir / "case.toml", text);
+            } catch (const std::exception&) {
+                ++failures;
+            }
+        }
+    };
+    std::thread first(writer, a), second(writer, b);
+    first.join();
+    second.join();
+    EXPECT_EQ(failures.load(), 0);
+    std::ifstream in(dir / "case.toml");
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_TRUE(text.str() == a || text.str() == b) << text.str().size() << " bytes";
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
     fs::remove_all(dir);
 }

@@ -67,6 +67,14 @@ const char* encoding_name(VtkEncoding encoding) {
     return encoding == VtkEncoding::binary ? "binary" : "ascii";
 }
 
+// No file of the atomic writer's temporaries (NAME.tmp.PID.N) left in `dir`.
+bool temporary_left(const fs::path& dir) {
+    for (const auto& entry : fs::directory_iterator(dir))
+        if (entry.path().filename().string().find(".tmp.") != std::string::npos)
+            return true;
+    return false;
+}
+
 } // namespace
 
 TEST(VtkWriter, TwoParticlesRoundTripAsVertexCellsWithTheirArrays) {
@@ -83,7 +91,7 @@ TEST(VtkWriter, TwoParticlesRoundTripAsVertexCellsWithTheirArrays) {
         data.point_data.push_back(vtk_integers("id", id));
         data.cell_data.push_back(vtk_scalars("cell_mass_kg", std::vector<double>{2.0, 3.0}));
         write_vtp(dir / "particles.vtp", data, encoding);
-        EXPECT_FALSE(fs::exists(dir / "particles.vtp.tmp"));
+        EXPECT_FALSE(temporary_left(dir));
 
         const VtkFileSummary s = test::read_vtp(dir / "particles.vtp");
         EXPECT_EQ(s.number_of_points, 2u);
@@ -478,7 +486,7 @@ TEST(VtkPvdSeries, ListsEntriesInOrderAndStaysValidAfterEachWrite) {
                   particles_polydata(std::vector<Vec2>{{double(k), 0}}, std::vector<double>{1}));
         series.add(times[k], file);
         series.write();
-        EXPECT_FALSE(fs::exists(dir / "particles.pvd.tmp"));
+        EXPECT_FALSE(temporary_left(dir));
 
         const auto entries = test::read_pvd(dir / "particles.pvd");
         ASSERT_EQ(entries.size(), k + 1);
