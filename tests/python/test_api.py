@@ -10,45 +10,16 @@ import json
 import os
 import pathlib
 import subprocess
+import sys
 import tempfile
 import unittest
 
 import hfdem
 
-SOURCE = pathlib.Path(os.environ.get("HFDEM_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
-PROGRAM = os.environ.get("HFDEM_BINARY", str(SOURCE / "build" / "hfdem"))
+sys.path.insert(0, str(pathlib.Path(__file__).parents[1] / "support"))
+from tiny_case import PROGRAM, SOURCE, tiny_hydrofrac  # noqa: E402
 
-# 24 x 24 mm, r 0.5-1.0 mm (about 250 particles), a 6 mm hole, model B micro-parameters,
-# masses scaled by 100, R = 2e4 MPa/s, 1 ms of injection.
-TINY = """scenario = "hydrofrac"
-title = "tiny hydrofrac"
-[specimen]
-outline = "rectangle"
-width_mm = 24.0
-height_mm = 24.0
-borehole_diameter_mm = 6.0
-radius_min_mm = 0.5
-radius_max_mm = 1.0
-seed = 1
-[rock]
-young_modulus_gpa = 84
-stiffness_ratio = 0.7
-tensile_strength_mpa = 21.0
-shear_strength_mpa = 249.0
-[time]
-density_scaling = 100.0
-[output]
-interval_steps = 200
-[fluid]
-zero_load_aperture_m = 5.775e-7
-[confinement]
-stress_x_mpa = 10.0
-stress_y_mpa = 5.0
-ramp_steps = 3000
-[injection]
-pressurizing_rate_mpa_s = 20000.0
-max_time_s = 0.001
-"""
+TINY = tiny_hydrofrac()
 
 # The keys that say how and where a run was made, not what it gave.
 SESSION_KEYS = ("wall_time_s", "case_file", "particle_steps_per_s")
@@ -221,7 +192,7 @@ class Interrupt(unittest.TestCase):
         import sys
         import time
         # 4 ms of injection and a checkpoint every 1000 steps: long enough to be stopped.
-        text = TINY.replace("max_time_s = 0.001", "max_time_s = 0.004") + \
+        text = tiny_hydrofrac(0.004) + \
             "[checkpoint]\ninterval_steps = 1000\n"
         with tempfile.TemporaryDirectory() as tmp:
             tmp = pathlib.Path(tmp)

@@ -65,4 +65,25 @@ density_scaling = 100.0
 )";
 }
 
+// A tiny hydrofrac case for the batch machinery (about 250 particles at 24 mm, a second
+// or two): the tiny specimen, confined to 10 / 5 MPa, R = 2e4 MPa/s, with the extra
+// lines `injection` and `fluid` in its [injection] and [fluid] tables (its max_time_s,
+// its viscosity). For the batch, not for the physics.
+inline std::string tiny_batch_case(int seed, double size_mm = 24.0,
+                                   const std::string& injection = "",
+                                   const std::string& fluid = "") {
+    return tiny_hydrofrac_specimen(size_mm, seed) + R"([output]
+interval_steps = 200
+[fluid]
+zero_load_aperture_m = 5.775e-7
+)" + fluid +
+           R"([confinement]
+stress_x_mpa = 10.0
+stress_y_mpa = 5.0
+ramp_steps = 3000
+[injection]
+pressurizing_rate_mpa_s = 20000.0
+)" + injection;
+}
+
 } // namespace hfdem::test

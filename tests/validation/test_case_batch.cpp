@@ -5,6 +5,7 @@
 
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "../support/tiny_cases.hpp"
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
@@ -21,21 +22,12 @@
 
 namespace fs = std::filesystem;
 using hfdem::test::Outcome;
+using hfdem::test::read;
 using hfdem::test::run_hfdem;
+using hfdem::test::tiny_batch_case;
+using hfdem::test::write;
 
 namespace {
-
-std::string read(const fs::path& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void write(const fs::path& path, const std::string& text) {
-    fs::create_directories(path.parent_path());
-    std::ofstream(path) << text;
-}
 
 std::vector<std::string> lines(const std::string& text) {
     std::vector<std::string> out;
@@ -44,24 +36,6 @@ std::vector<std::string> lines(const std::string& text) {
     while (std::getline(s, line))
         out.push_back(line);
     return out;
-}
-
-// A tiny hydrofrac case: 24 x 24 mm, r 0.5-1.0 mm (about 250 particles), a 6 mm hole,
-// mass-scaled, R = 2e4 MPa/s and 1 ms of injection: seconds per case. For the batch
-// machinery, not for the physics.
-std::string tiny_hydrofrac(int seed) {
-    return hfdem::test::tiny_hydrofrac_specimen(24.0, seed) + R"([output]
-interval_steps = 200
-[fluid]
-zero_load_aperture_m = 5.775e-7
-[confinement]
-stress_x_mpa = 10.0
-stress_y_mpa = 5.0
-ramp_steps = 3000
-[injection]
-pressurizing_rate_mpa_s = 20000.0
-max_time_s = 0.001
-)";
 }
 
 } // namespace
@@ -166,8 +140,8 @@ TEST(CaseBatchTable, SelectsNamedCasesAndRefusesUnknownOnes) {
 
 TEST(CaseBatchCli, TwoTinyCasesRunTwoAtATimeThenAreSkipped) {
     const fs::path dir = hfdem::test::scratch_directory("case-batch", "run");
-    write(dir / "cases" / "tiny-1.toml", tiny_hydrofrac(1));
-    write(dir / "cases" / "tiny-2.toml", tiny_hydrofrac(2));
+    write(dir / "cases" / "tiny-1.toml", tiny_batch_case(1, 24.0, "max_time_s = 0.001\n"));
+    write(dir / "cases" / "tiny-2.toml", tiny_batch_case(2, 24.0, "max_time_s = 0.001\n"));
     const fs::path out = dir / "out";
     const std::string args =
         "cases --out " + out.string() + " --cases-dir " + (dir / "cases").string() + " --jobs 2";
@@ -250,7 +224,7 @@ TEST(CaseBatchCli, TwoTinyCasesRunTwoAtATimeThenAreSkipped) {
 // One factor at a time: the base case and one case per value. A second call skips all.
 TEST(CaseSweepCli, FactorialAndOneAtATimeStudiesOfATinyCase) {
     const fs::path dir = hfdem::test::scratch_directory("case-sweep", "run");
-    write(dir / "tiny.toml", tiny_hydrofrac(1));
+    write(dir / "tiny.toml", tiny_batch_case(1, 24.0, "max_time_s = 0.001\n"));
     const std::string base = "sweep " + (dir / "tiny.toml").string() + " --jobs 2 --quiet";
     const fs::path out = dir / "factorial";
     const std::string args = base + " --out " + out.string() +
@@ -316,7 +290,7 @@ TEST(CaseBatchCli, AFailedCaseIsInTheTableWithItsFailure) {
 // --ascii-vtk reaches the child runs: their snapshots are text, not binary.
 TEST(CaseBatchCli, AsciiVtkIsPassedToTheRuns) {
     const fs::path dir = hfdem::test::scratch_directory("case-batch", "ascii-vtk");
-    write(dir / "cases" / "tiny-1.toml", tiny_hydrofrac(1));
+    write(dir / "cases" / "tiny-1.toml", tiny_batch_case(1, 24.0, "max_time_s = 0.001\n"));
     const fs::path out = dir / "out";
     const Outcome o = run_hfdem("cases --quiet --ascii-vtk --out " + out.string() +
                                 " --cases-dir " + (dir / "cases").string());

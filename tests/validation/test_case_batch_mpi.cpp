@@ -8,6 +8,7 @@
 
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "../support/tiny_cases.hpp"
 #include "../support/untimed_summary.hpp"
 #include "scenarios/case_batch.hpp"
@@ -27,40 +28,13 @@
 
 namespace fs = std::filesystem;
 using hfdem::test::Outcome;
+using hfdem::test::read;
 using hfdem::test::run_hfdem;
+using hfdem::test::tiny_batch_case;
 using hfdem::test::untimed_summary;
+using hfdem::test::write;
 
 namespace {
-
-std::string read(const fs::path& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void write(const fs::path& path, const std::string& text) {
-    fs::create_directories(path.parent_path());
-    std::ofstream(path) << text;
-}
-
-// A tiny hydrofrac case (about 250 particles at 24 mm, a second or two), with the extra
-// lines `injection` and `fluid` in its [injection] and [fluid] tables.
-std::string tiny_case(int seed, double size_mm = 24.0, const std::string& injection = "",
-                      const std::string& fluid = "") {
-    return hfdem::test::tiny_hydrofrac_specimen(size_mm, seed) + R"([output]
-interval_steps = 200
-[fluid]
-zero_load_aperture_m = 5.775e-7
-)" + fluid +
-           R"([confinement]
-stress_x_mpa = 10.0
-stress_y_mpa = 5.0
-ramp_steps = 3000
-[injection]
-pressurizing_rate_mpa_s = 20000.0
-)" + injection;
-}
 
 // The environment of every run: no figures (the children's plots fail at once, a warning
 // in run.log) and mpirun allowed as root.
@@ -185,10 +159,10 @@ TEST(CaseBatchMpi, ThreeRanksGiveTheSerialBatchsResults) {
 #else
     const fs::path dir = hfdem::test::scratch_directory("case-batch-mpi", "same");
     // Three cases, one of them with the viscous fluid (handed out first).
-    write(dir / "cases" / "tiny-1.toml", tiny_case(1, 24.0, "max_time_s = 0.001\n"));
-    write(dir / "cases" / "tiny-2.toml", tiny_case(2, 24.0, "max_time_s = 0.001\n"));
+    write(dir / "cases" / "tiny-1.toml", tiny_batch_case(1, 24.0, "max_time_s = 0.001\n"));
+    write(dir / "cases" / "tiny-2.toml", tiny_batch_case(2, 24.0, "max_time_s = 0.001\n"));
     write(dir / "cases" / "tiny-3.toml",
-          tiny_case(3, 24.0, "max_time_s = 0.001\n", "viscosity_pa_s = 0.01\n"));
+          tiny_batch_case(3, 24.0, "max_time_s = 0.001\n", "viscosity_pa_s = 0.01\n"));
     const std::string batch = "cases --cases-dir " + (dir / "cases").string() + " --threads 1";
     const Outcome serial =
         run_shell(environment + HFDEM_BINARY + " " + batch + " --out " + (dir / "serial").string());
@@ -240,7 +214,7 @@ TEST(CaseBatchMpi, ASweepOverTwoRanksGivesTheSerialSweepsResults) {
     GTEST_SKIP() << "hfdem built without MPI (HFDEM_MPI, docs/long-runs.md)";
 #else
     const fs::path dir = hfdem::test::scratch_directory("case-batch-mpi", "sweep");
-    write(dir / "tiny.toml", tiny_case(4, 24.0, "max_time_s = 0.001\n"));
+    write(dir / "tiny.toml", tiny_batch_case(4, 24.0, "max_time_s = 0.001\n"));
     const std::string sweep = "sweep " + (dir / "tiny.toml").string() +
                               " --vary fluid.viscosity_pa_s=0.0001,0.01 --threads 1 --quiet";
     const Outcome serial =
@@ -275,10 +249,10 @@ TEST(CaseBatchMpi, AnInterruptedBatchResumesItsUnfinishedCase) {
     // "long": 40 x 40 mm and 15 ms of injection with no early stop (about ten times the
     // short case's run), handed out first (more particles); "short" finishes while it runs.
     write(dir / "cases" / "long.toml",
-          tiny_case(1, 40.0,
-                    "max_time_s = 0.015\nstop_pressure_fraction = 0.0\nstop_at_edge = false\n"
-                    "stop_at_fluid_boundary = false\n"));
-    write(dir / "cases" / "short.toml", tiny_case(2, 24.0, "max_time_s = 0.001\n"));
+          tiny_batch_case(1, 40.0,
+                          "max_time_s = 0.015\nstop_pressure_fraction = 0.0\nstop_at_edge = false\n"
+                          "stop_at_fluid_boundary = false\n"));
+    write(dir / "cases" / "short.toml", tiny_batch_case(2, 24.0, "max_time_s = 0.001\n"));
     const fs::path out = dir / "out";
     const std::string batch = "cases --mpi --cases-dir " + (dir / "cases").string() +
                               " --threads 1 --out " + out.string();
@@ -329,7 +303,7 @@ TEST(CaseBatchMpi, WithoutMpiTheFlagSaysHowToGetIt) {
     GTEST_SKIP() << "hfdem built with MPI";
 #else
     const fs::path dir = hfdem::test::scratch_directory("case-batch-mpi", "missing");
-    write(dir / "cases" / "tiny.toml", tiny_case(1));
+    write(dir / "cases" / "tiny.toml", tiny_batch_case(1));
     const Outcome o = run_hfdem("cases --mpi --cases-dir " + (dir / "cases").string() + " --out " +
                                 (dir / "out").string());
     EXPECT_EQ(o.exit_code, 2) << o.output;

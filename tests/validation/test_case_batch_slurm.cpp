@@ -6,6 +6,7 @@
 
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "../support/tiny_cases.hpp"
 #include "scenarios/case_batch.hpp"
 
@@ -18,39 +19,12 @@
 
 namespace fs = std::filesystem;
 using hfdem::test::Outcome;
+using hfdem::test::read;
 using hfdem::test::run_hfdem;
+using hfdem::test::tiny_batch_case;
+using hfdem::test::write;
 
 namespace {
-
-std::string read(const fs::path& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void write(const fs::path& path, const std::string& text) {
-    fs::create_directories(path.parent_path());
-    std::ofstream(path) << text;
-}
-
-std::string tiny_case(int seed, double viscosity_pa_s) {
-    return hfdem::test::tiny_hydrofrac_specimen(24.0, seed) + R"([output]
-interval_steps = 200
-[fluid]
-zero_load_aperture_m = 5.775e-7
-viscosity_pa_s = )" +
-           std::to_string(viscosity_pa_s) +
-           R"(
-[confinement]
-stress_x_mpa = 10.0
-stress_y_mpa = 5.0
-ramp_steps = 3000
-[injection]
-pressurizing_rate_mpa_s = 20000.0
-max_time_s = 0.001
-)";
-}
 
 // The job script's task `task`, as Slurm would start it (no figures: the case's plots
 // fail at once, a warning in its run.log).
@@ -70,8 +44,10 @@ Outcome run_task(const fs::path& script, const std::string& task) {
 
 TEST(CaseBatchSlurm, TheArrayScriptRunsOneCasePerTaskAndIsRequeueSafe) {
     const fs::path dir = hfdem::test::scratch_directory("case-batch-slurm", "array");
-    write(dir / "cases" / "tiny-1.toml", tiny_case(1, 1e-4));
-    write(dir / "cases" / "tiny-2.toml", tiny_case(2, 0.01));
+    write(dir / "cases" / "tiny-1.toml",
+          tiny_batch_case(1, 24.0, "max_time_s = 0.001\n", "viscosity_pa_s = 1e-4\n"));
+    write(dir / "cases" / "tiny-2.toml",
+          tiny_batch_case(2, 24.0, "max_time_s = 0.001\n", "viscosity_pa_s = 0.01\n"));
     const fs::path script = dir / "job" / "job.sh", out = dir / "out";
     const Outcome made = run_hfdem("cases --slurm-array " + script.string() + " --out " +
                                    out.string() + " --cases-dir " + (dir / "cases").string());

@@ -3,6 +3,7 @@
 // refused; 1 and 2 threads, and two runs, give the same files.
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "io/case_config.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output_directory.hpp"
@@ -28,6 +29,8 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using hfdem::test::read;
+using hfdem::test::write;
 using namespace hfdem;
 
 namespace {
@@ -61,17 +64,6 @@ using hfdem::test::run_hfdem;
 
 fs::path scratch(const std::string& name) {
     return hfdem::test::scratch_directory("checkpoint", name);
-}
-
-std::string read(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-void write(const fs::path& path, const std::string& text) {
-    std::ofstream(path, std::ios::binary) << text;
 }
 
 std::string run_args(const fs::path& case_file, const fs::path& out) {

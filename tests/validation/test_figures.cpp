@@ -5,6 +5,7 @@
 // plots look.
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "../support/tiny_cases.hpp"
 #include "core/constants.hpp"
 #include "fracture/crack.hpp"
@@ -24,6 +25,8 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using hfdem::test::read;
+using hfdem::test::write;
 
 namespace {
 
@@ -57,17 +60,6 @@ bool plotting_available() {
             GTEST_SKIP() << "/usr/bin/python3 lacks matplotlib or numpy "                          \
                             "(scripts/install-dependencies.sh installs them)";                     \
     } while (false)
-
-void write(const fs::path& path, const std::string& text) {
-    std::ofstream(path) << text;
-}
-
-std::string read(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 // A PNG file starts with these 8 bytes (PNG specification, section 5.2).
 const std::string png_signature("\x89PNG\r\n\x1a\n", 8);

@@ -6,6 +6,7 @@
 
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "../support/tiny_cases.hpp"
 #include "../support/vtk_reader.hpp"
 
@@ -23,6 +24,7 @@
 
 namespace fs = std::filesystem;
 using hfdem::test::Outcome;
+using hfdem::test::read;
 using hfdem::test::run_hfdem;
 
 namespace {
@@ -44,13 +46,6 @@ pressurizing_rate_mpa_s = 20000.0
 max_time_s = 0.02
 stop_at_edge = true
 )";
-
-std::string read(const fs::path& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 std::vector<std::string> split(const std::string& line, char separator) {
     std::vector<std::string> out;

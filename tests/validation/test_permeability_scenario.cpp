@@ -4,6 +4,7 @@
 
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "../support/vtk_reader.hpp"
 
 #include <algorithm>
@@ -21,6 +22,7 @@
 
 namespace fs = std::filesystem;
 using hfdem::test::Outcome;
+using hfdem::test::read;
 using hfdem::test::run_hfdem;
 
 namespace {
@@ -54,13 +56,6 @@ constexpr double width = 40e-3, height = 20e-3;
 
 fs::path scratch(const std::string& name) {
     return hfdem::test::scratch_directory("permeability", name);
-}
-
-std::string read(const fs::path& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
 }
 
 std::vector<std::string> split(const std::string& line, char separator) {

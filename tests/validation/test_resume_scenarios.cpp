@@ -14,6 +14,7 @@
 // and the uninterrupted run's summary; each interruption prints a [landed] line.
 
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "../support/tiny_cases.hpp"
 #include "../support/untimed_summary.hpp"
 #include "io/case_config.hpp"
@@ -44,6 +45,8 @@
 extern char** environ;
 
 namespace fs = std::filesystem;
+using hfdem::test::read;
+using hfdem::test::write;
 using namespace hfdem;
 
 namespace {
@@ -115,18 +118,6 @@ interval_steps = 1200
 
 const char* signal_name(int signal) {
     return signal == SIGKILL ? "SIGKILL" : signal == SIGTERM ? "SIGTERM" : "a signal";
-}
-
-std::string read(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-void write(const fs::path& path, const std::string& text) {
-    fs::create_directories(path.parent_path());
-    std::ofstream(path, std::ios::binary) << text;
 }
 
 // `hfdem run CASE --out OUT` on one thread, without figures.

@@ -10,9 +10,9 @@ same run, and the two encodings against each other, bit for bit.
 """
 
 import csv
-import os
 import pathlib
 import subprocess
+import sys
 import tempfile
 
 import numpy as np
@@ -20,42 +20,10 @@ import pytest
 
 vtk = pytest.importorskip("vtk", reason="python3-vtk9 is not installed")
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
+sys.path.insert(0, str(pathlib.Path(__file__).parents[1] / "support"))
+from tiny_case import PROGRAM, tiny_hydrofrac  # noqa: E402
 
-SOURCE = pathlib.Path(os.environ.get("HFDEM_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
-PROGRAM = os.environ.get("HFDEM_BINARY", str(SOURCE / "build" / "hfdem"))
-
-# 24 x 24 mm, r 0.5-1.0 mm (about 250 particles), a 6 mm hole, model B, masses scaled
-# by 100, R = 2e4 MPa/s: breakdown at about 22 MPa with some 17 cracks, then the run
-# stops (the pressure falls below half its peak).
-TINY = """scenario = "hydrofrac"
-title = "tiny hydrofrac"
-[specimen]
-outline = "rectangle"
-width_mm = 24.0
-height_mm = 24.0
-borehole_diameter_mm = 6.0
-radius_min_mm = 0.5
-radius_max_mm = 1.0
-seed = 1
-[rock]
-young_modulus_gpa = 84
-stiffness_ratio = 0.7
-tensile_strength_mpa = 21.0
-shear_strength_mpa = 249.0
-[time]
-density_scaling = 100.0
-[output]
-interval_steps = 200
-[fluid]
-zero_load_aperture_m = 5.775e-7
-[confinement]
-stress_x_mpa = 10.0
-stress_y_mpa = 5.0
-ramp_steps = 3000
-[injection]
-pressurizing_rate_mpa_s = 20000.0
-max_time_s = 0.004
-"""
+TINY = tiny_hydrofrac(0.004)
 
 PARTS = ("particles", "domains", "bonds", "cracks")  # the .pvd's part numbers
 # The arrays of each part and their component names (None: a scalar array).
