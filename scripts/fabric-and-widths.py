@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The fabric of a run's specimen and where its cracks formed (docs/sensitivity.md).
 
-    scripts/fabric-and-widths.py RUN_DIR [--bins N]
+    scripts/fabric-and-widths.py RUN_DIR [--bins N] [--specimen PACK_DIR]
 
 Prints two Markdown tables from RUN_DIR/bonds.csv (every bond the specimen was made
 with, intact or broken), particles.csv and cracks.csv:
@@ -11,6 +11,10 @@ with, intact or broken), particles.csv and cracks.csv:
 - the coordination number (bonds per particle) by particle radius, with the share of
   particles bonded to fewer than three others (the fill rule of the source asks for
   at least three contacts).
+With --specimen PACK_DIR (`hfdem pack CASE --out PACK_DIR` of the run's case: the same
+specimen, particles in the same order, at their packed positions) it adds the same
+figures for the interior particles alone, those farther than r_min / 2 from the
+outline's bounding box (the edge chains, which rest on a wall, are left out).
 """
 
 import argparse
@@ -38,10 +42,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run", type=pathlib.Path)
     parser.add_argument("--bins", type=int, default=8)
+    parser.add_argument("--specimen", type=pathlib.Path)
     args = parser.parse_args()
     bonds = read_rows(args.run / "bonds.csv")
     particles = read_rows(args.run / "particles.csv")
-    cracks = read_rows(args.run / "cracks.csv")
+    cracks_file = args.run / "cracks.csv"
+    cracks = read_rows(cracks_file) if cracks_file.exists() else []
 
     bond_widths = [float(b["width_mm"]) for b in bonds]
     crack_widths = [float(c["length_mm"]) for c in cracks]
@@ -70,7 +76,26 @@ def main():
     redges = [lo + (hi - lo) * k / bins for k in range(bins + 1)]
     print(f"\nCoordination number (bonds per particle) of {args.run.name}: mean "
           f"{sum(degree) / len(degree):.3f} over {len(degree)} particles; "
-          f"{100.0 * sum(d < 3 for d in degree) / len(degree):.1f} % with fewer than 3.\n")
+          f"{100.0 * sum(d < 3 for d in degree) / len(degree):.1f} % with fewer than 3.")
+    if args.specimen:
+        packed = read_rows(args.specimen / "particles.csv")
+        if len(packed) != len(particles):
+            raise SystemExit(f"{args.specimen} holds {len(packed)} particles, the run "
+                             f"{len(particles)}: not the run's specimen")
+        x = [float(p["x_mm"]) for p in packed]
+        y = [float(p["y_mm"]) for p in packed]
+        r = [float(p["radius_mm"]) for p in packed]
+        margin = 0.5 * min(r)
+        box = (min(a - b for a, b in zip(x, r)), max(a + b for a, b in zip(x, r)),
+               min(a - b for a, b in zip(y, r)), max(a + b for a, b in zip(y, r)))
+        inner = [d for d, a, b, c in zip(degree, x, y, r)
+                 if a - c > box[0] + margin and a + c < box[1] - margin
+                 and b - c > box[2] + margin and b + c < box[3] - margin]
+        print(f"Interior particles (not touching the outline): {len(inner)}, mean "
+              f"{sum(inner) / len(inner):.3f}; {100.0 * sum(d < 3 for d in inner) / len(inner):.1f}"
+              f" % with fewer than 3; {100.0 * sum(d < 4 for d in inner) / len(inner):.1f} % "
+              f"with fewer than 4.")
+    print()
     print("| radius (mm) | particles | mean bonds | fewer than 3 (%) | none (%) |")
     print("|---|---:|---:|---:|---:|")
     for k in range(bins):

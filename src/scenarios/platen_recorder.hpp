@@ -1,7 +1,9 @@
 #pragma once
 
 #include "analysis/peak_tracker.hpp"
+#include "core/vec2.hpp"
 #include "io/checkpoint.hpp"
+#include "simulation/simulation_state.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +24,11 @@ struct PlatenSample {
     std::int64_t cracks_shear = 0;
     double kinetic_energy = 0.0;
     std::int64_t intact_bonds = 0;
+    // The central gauge region's strains (analysis/strain_gauge.hpp), away from the
+    // platens and the free sides: compression positive axially, expansion positive
+    // laterally; 0 when there is no gauge region.
+    double gauge_axial_strain = 0.0;
+    double gauge_lateral_strain = 0.0;
 };
 
 // What the platen-test loop keeps besides the simulation, as plain data: with the
@@ -32,6 +39,8 @@ struct PlatenRecorder {
     double width0 = 0.0;       // distance between the edge-chain gauges, m
     double loaded_width = 0.0; // specimen width carrying the platen force, m
     std::vector<std::int32_t> gauge_left, gauge_right; // edge-chain particles
+    std::vector<std::int32_t> gauge_region;            // the central gauge's particles
+    std::vector<Vec2> gauge_reference;                 // and their initial positions
     // From the specimen set-up, for the summary.
     double porosity = 0.0;
     double stable_time_step = 0.0;
@@ -39,10 +48,13 @@ struct PlatenRecorder {
     std::vector<PlatenSample> samples; // the time series so far, one per output interval
     PeakTracker peak;                  // of the axial stress; its step is the sample index
     std::string stop_reason;           // empty while the test runs
+    // The engine's state at the peak sample (kept at each new running peak), for the
+    // peak's snapshot, taken once the test has ended.
+    SimulationState peak_state;
 };
 
 inline constexpr std::string_view platen_section_name = "platen";
-inline constexpr std::uint32_t platen_section_version = 1;
+inline constexpr std::uint32_t platen_section_version = 2;
 
 ScenarioSection platen_section(const PlatenRecorder& recorder);
 // The recorder of a checkpoint's section; CheckpointError (naming `file_name`) when the

@@ -1,10 +1,12 @@
 #include "scenarios/platen_test.hpp"
 
+#include "analysis/strain_gauge.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/stop_signal.hpp"
 #include "io/summary.hpp"
 #include "scenarios/run_session.hpp"
+#include "scenarios/snapshot.hpp"
 #include "scenarios/specimen_setup.hpp"
 #include "scenarios/summary_keys.hpp"
 
@@ -19,6 +21,9 @@
 namespace hfdem {
 
 namespace {
+// Share of the width and of the platen distance the central gauge region spans.
+constexpr double gauge_region_fraction = 0.5;
+
 // Particles of the left and right edge chains: their mean x gives the lateral strain.
 struct LateralGauge {
     std::vector<std::int32_t> left, right;
@@ -51,29 +56,37 @@ LateralGauge make_gauge(const Particles& p, double tolerance) {
 
 std::string timeseries_csv(const std::vector<PlatenSample>& samples) {
     std::string out = "step,time_s,axial_strain,lateral_strain,platen_force_n,axial_stress_mpa,"
-                      "cracks_tensile,cracks_shear,kinetic_energy_j,intact_bonds\n";
+                      "cracks_tensile,cracks_shear,kinetic_energy_j,intact_bonds,"
+                      "gauge_axial_strain,gauge_lateral_strain\n";
     auto it = std::back_inserter(out);
     for (const auto& s : samples)
-        fmt::format_to(it, "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{}\n", s.step,
-                       s.time, s.axial_strain, s.lateral_strain, s.platen_force,
+        fmt::format_to(it, "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{},{:.9g},{:.9g}\n",
+                       s.step, s.time, s.axial_strain, s.lateral_strain, s.platen_force,
                        s.axial_stress / mpa, s.cracks_tensile, s.cracks_shear, s.kinetic_energy,
-                       s.intact_bonds);
+                       s.intact_bonds, s.gauge_axial_strain, s.gauge_lateral_strain);
     return out;
 }
 
-// Linear interpolation of the first sample crossing `level` before `end`.
-bool first_crossing(const std::vector<PlatenSample>& s, std::size_t end, double level,
-                    double& strain, double& lateral) {
+// The strains where the stress first crosses `level` before `end`, interpolated
+// linearly between the two samples around the crossing.
+struct Crossing {
+    double axial = 0.0, lateral = 0.0, gauge_axial = 0.0, gauge_lateral = 0.0;
+};
+std::optional<Crossing> first_crossing(const std::vector<PlatenSample>& s, std::size_t end,
+                                       double level) {
     for (std::size_t k = 1; k <= end && k < s.size(); ++k) {
         if (s[k].axial_stress >= level && s[k - 1].axial_stress < level) {
             const double f =
                 (level - s[k - 1].axial_stress) / (s[k].axial_stress - s[k - 1].axial_stress);
-            strain = s[k - 1].axial_strain + f * (s[k].axial_strain - s[k - 1].axial_strain);
-            lateral = s[k - 1].lateral_strain + f * (s[k].lateral_strain - s[k - 1].lateral_strain);
-            return true;
+            const auto at = [&](double PlatenSample::*field) {
+                return s[k - 1].*field + f * (s[k].*field - s[k - 1].*field);
+            };
+            return Crossing{at(&PlatenSample::axial_strain), at(&PlatenSample::lateral_strain),
+                            at(&PlatenSample::gauge_axial_strain),
+                            at(&PlatenSample::gauge_lateral_strain)};
         }
     }
-    return false;
+    return std::nullopt;
 }
 } // namespace
 
@@ -83,13 +96,22 @@ ElasticFit fit_elastic(const std::vector<PlatenSample>& samples, std::size_t pea
     if (samples.empty())
         return fit;
     const double peak = samples[peak_index].axial_stress;
-    double e_lo, l_lo, e_hi, l_hi;
-    if (!first_crossing(samples, peak_index, low_fraction * peak, e_lo, l_lo) ||
-        !first_crossing(samples, peak_index, high_fraction * peak, e_hi, l_hi) || e_hi <= e_lo)
+    const auto lo = first_crossing(samples, peak_index, low_fraction * peak);
+    const auto hi = first_crossing(samples, peak_index, high_fraction * peak);
+    if (!lo || !hi)
         return fit;
-    fit.young_modulus = (high_fraction - low_fraction) * peak / (e_hi - e_lo);
-    fit.poisson_ratio = (l_hi - l_lo) / (e_hi - e_lo);
-    fit.valid = true;
+    const double stress = (high_fraction - low_fraction) * peak;
+    if (hi->axial > lo->axial) {
+        fit.young_modulus = stress / (hi->axial - lo->axial);
+        fit.poisson_ratio = (hi->lateral - lo->lateral) / (hi->axial - lo->axial);
+        fit.valid = true;
+    }
+    if (hi->gauge_axial > lo->gauge_axial) {
+        fit.gauge_young_modulus = stress / (hi->gauge_axial - lo->gauge_axial);
+        fit.gauge_poisson_ratio =
+            (hi->gauge_lateral - lo->gauge_lateral) / (hi->gauge_axial - lo->gauge_axial);
+        fit.gauge_valid = true;
+    }
     return fit;
 }
 
@@ -109,6 +131,25 @@ void measure_reference(const Simulation& sim, const CaseConfig& config, PlatenRe
         x_hi = std::max(x_hi, p.position[k].x + p.radius[k]);
     }
     rec.loaded_width = x_hi - x_lo; // specimen width carrying the platen force
+    // The gauge region: the central box of gauge_region_fraction of the width and of the
+    // platen distance, away from the platens and the free sides.
+    const double y_lo = sim.walls()[WallSide::bottom].position;
+    const double margin = 0.5 * (1.0 - gauge_region_fraction);
+    const Vec2 lo{x_lo + margin * rec.loaded_width, y_lo + margin * rec.height0};
+    const Vec2 hi{x_hi - margin * rec.loaded_width, y_lo + (1.0 - margin) * rec.height0};
+    rec.gauge_region = particles_in_box(p.position, lo, hi);
+    rec.gauge_reference.clear();
+    for (auto id : rec.gauge_region)
+        rec.gauge_reference.push_back(p.position[static_cast<std::size_t>(id)]);
+}
+
+// The central gauge's strain now (analysis/strain_gauge.hpp).
+GaugeStrain gauge_region_strain(const Particles& p, const PlatenRecorder& rec) {
+    std::vector<Vec2> now;
+    now.reserve(rec.gauge_region.size());
+    for (auto id : rec.gauge_region)
+        now.push_back(p.position[static_cast<std::size_t>(id)]);
+    return gauge_strain(rec.gauge_reference, now);
 }
 
 PlatenSample take_sample(const Simulation& sim, const PlatenRecorder& rec,
@@ -126,6 +167,11 @@ PlatenSample take_sample(const Simulation& sim, const PlatenRecorder& rec,
         (c.mode == CrackMode::tensile ? s.cracks_tensile : s.cracks_shear)++;
     s.kinetic_energy = sim.kinetic_energy();
     s.intact_bonds = static_cast<std::int64_t>(sim.intact_bond_count());
+    const GaugeStrain g = gauge_region_strain(sim.particles(), rec);
+    if (g.valid) {
+        s.gauge_axial_strain = -g.yy;
+        s.gauge_lateral_strain = g.xx;
+    }
     return s;
 }
 
@@ -157,6 +203,26 @@ std::string platen_stop_reason(const LoadingConfig& loading, const PlatenRecorde
     if (s.axial_strain >= loading.max_strain)
         return "axial strain reached loading.max_strain";
     return {};
+}
+
+// The snapshots of a finished test: the peak (from the state kept at the running peak;
+// the post-peak stop has confirmed it) and the end.
+std::vector<SnapshotEntry> end_snapshots(const CaseConfig& config, const RunOptions& options,
+                                         const Simulation& sim, const SimulationState& peak) {
+    std::vector<SnapshotEntry> entries;
+    const auto write = [&](const Simulation& at, const char* label) {
+        entries.push_back(write_snapshot_files(
+            options.output_dir, take_snapshot(at, label, at.time()), options.vtk_encoding));
+    };
+    if (peak.step == sim.step_count()) {
+        write(sim, "peak");
+    } else {
+        Simulation at_peak(Particles{}, Walls{}, mechanics_parameters(config));
+        at_peak.restore(peak);
+        write(at_peak, "peak");
+    }
+    write(sim, "final");
+    return entries;
 }
 
 ProgressStatus platen_progress(const LoadingConfig& loading, const PlatenRecorder& rec) {
@@ -202,8 +268,10 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
     session.set_health_limits(platen_health_limits(sim));
     const LateralGauge gauge{rec.gauge_left, rec.gauge_right};
     const double thickness = config.rock.thickness;
-    if (rec.samples.empty())
+    if (rec.samples.empty()) {
         rec.samples.push_back(take_sample(sim, rec, gauge, thickness));
+        rec.peak_state = sim.state();
+    }
     const std::int64_t session_first_step = sim.step_count();
 
     // A sample every output interval; after its health check, the stop test, else a
@@ -213,7 +281,9 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
         session.check_health(sim); // the last checkpoint stays the last good state
         rec.samples.push_back(take_sample(sim, rec, gauge, thickness));
         const PlatenSample& s = rec.samples.back();
-        rec.peak.observe(s.axial_stress, static_cast<std::int64_t>(rec.samples.size() - 1), s.time);
+        if (rec.peak.observe(s.axial_stress, static_cast<std::int64_t>(rec.samples.size() - 1),
+                             s.time))
+            rec.peak_state = sim.state();
         rec.stop_reason = platen_stop_reason(config.loading, rec);
         if (!rec.stop_reason.empty())
             loop.stop(rec.stop_reason);
@@ -227,10 +297,13 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
     session.progress().finish();
     // At the end (the final state) or on a stop request (the state of this step).
     session.write_checkpoint(sim, platen_section(rec));
+    PlatenTestRun run;
+    if (!outcome.interrupted())
+        run.result.snapshots = end_snapshots(config, options, sim, rec.peak_state);
     const double wall_seconds = session.total_wall_seconds();
 
-    PlatenTestRun run;
     run.samples = rec.samples;
+    run.gauge_region_particles = rec.gauge_region.size();
     run.peak_index = static_cast<std::size_t>(rec.peak.step);
     run.stop_reason = outcome.interrupted()
                           ? fmt::format("interrupted by {} at step {}",
@@ -289,6 +362,14 @@ ScenarioResult run_ucs(const CaseConfig& config, const RunOptions& options) {
                fit.valid ? std::optional(fit.young_modulus) : std::nullopt, unit::gpa);
     s.value("specimen_poisson_ratio", fit.valid ? nlohmann::ordered_json(fit.poisson_ratio)
                                                 : nlohmann::ordered_json(nullptr));
+    // The same secants with the strains of the central gauge region (the least-squares
+    // fit of its particles' displacements), named apart from the platen/edge readings.
+    s.quantity("specimen_young_modulus_gauge",
+               fit.gauge_valid ? std::optional(fit.gauge_young_modulus) : std::nullopt, unit::gpa);
+    s.value("specimen_poisson_ratio_gauge", fit.gauge_valid
+                                                ? nlohmann::ordered_json(fit.gauge_poisson_ratio)
+                                                : nlohmann::ordered_json(nullptr));
+    s.value("gauge_region_particles", run.gauge_region_particles);
     s.value("elastic_fit_range", nlohmann::ordered_json::array({config.loading.elastic_fit_low,
                                                                 config.loading.elastic_fit_high}));
     run.result.summary = std::move(s.json());

@@ -18,6 +18,7 @@ struct PlatenTestRun {
     std::vector<PlatenSample> samples;
     std::size_t peak_index = 0;
     std::string stop_reason;
+    std::size_t gauge_region_particles = 0; // the central gauge's particles
     ScenarioResult result; // summary holds the common keys; the caller adds its own
 };
 
@@ -27,11 +28,16 @@ inline constexpr std::array<bool, 4> platen_test_walls = {false, false, true, tr
 PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& options);
 
 // Secant slope between the first pre-peak crossings of low x peak and high x peak:
-// returns {d stress / d axial strain, d lateral strain / d axial strain}.
+// returns {d stress / d axial strain, d lateral strain / d axial strain}, with the
+// platen closure and the edge particles' width (valid), and with the central gauge
+// region's strains (gauge_valid).
 struct ElasticFit {
     double young_modulus = 0.0;
     double poisson_ratio = 0.0;
     bool valid = false;
+    double gauge_young_modulus = 0.0;
+    double gauge_poisson_ratio = 0.0;
+    bool gauge_valid = false;
 };
 ElasticFit fit_elastic(const std::vector<PlatenSample>& samples, std::size_t peak_index,
                        double low_fraction, double high_fraction);

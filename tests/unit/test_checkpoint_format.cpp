@@ -52,6 +52,8 @@ PlatenRecorder recorder_of() {
     recorder.loaded_width = 6e-3;
     recorder.gauge_left = {0, 3};
     recorder.gauge_right = {2, 5};
+    recorder.gauge_region = {1, 4};
+    recorder.gauge_reference = {{2e-3, 0.0}, {2e-3, -0.0}};
     recorder.porosity = 0.2;
     recorder.stable_time_step = 1e-8;
     PlatenSample s;
@@ -65,9 +67,13 @@ PlatenRecorder recorder_of() {
     s.cracks_shear = -1;
     s.kinetic_energy = std::numeric_limits<double>::infinity();
     s.intact_bonds = 7;
+    s.gauge_axial_strain = 5e-5;
+    s.gauge_lateral_strain = -std::numeric_limits<double>::denorm_min();
     recorder.samples = {PlatenSample{}, s};
     recorder.peak = {2.5e6, 1, 1e-7};
     recorder.stop_reason = "stress fell";
+    recorder.peak_state = small_simulation().state();
+    recorder.peak_state.step = 10;
     return recorder;
 }
 
@@ -264,6 +270,15 @@ TEST(CheckpointFormat, RoundTripIsExact) {
     EXPECT_EQ(r.peak.step, 1);
     EXPECT_EQ(r.peak.value, 2.5e6);
     EXPECT_EQ(r.stop_reason, "stress fell");
+    EXPECT_EQ(r.gauge_region, expected.gauge_region);
+    ASSERT_EQ(r.gauge_reference.size(), 2u);
+    EXPECT_TRUE(std::signbit(r.gauge_reference[1].y));
+    EXPECT_EQ(r.samples[1].gauge_axial_strain, 5e-5);
+    EXPECT_EQ(r.samples[1].gauge_lateral_strain, -std::numeric_limits<double>::denorm_min());
+    EXPECT_EQ(r.peak_state.step, 10);
+    EXPECT_EQ(r.peak_state.particles.size(), expected.peak_state.particles.size());
+    EXPECT_EQ(bits(r.peak_state.particles.position[3].x),
+              bits(expected.peak_state.particles.position[3].x));
     EXPECT_EQ(back.wall_seconds, 12.5);
 }
 
@@ -494,7 +509,7 @@ TEST(CheckpointFormat, ScenarioSectionIsCheckedByItsReader) {
         << refusal_of(other);
     ScenarioSection newer = platen_section(recorder_of());
     newer.version += 1;
-    EXPECT_NE(refusal_of(newer).find("platen section is version 2"), std::string::npos);
+    EXPECT_NE(refusal_of(newer).find("platen section is version 3"), std::string::npos);
     ScenarioSection longer = platen_section(recorder_of());
     longer.bytes += "x";
     EXPECT_NE(refusal_of(longer).find("1 bytes of the platen section are left over"),
@@ -506,6 +521,17 @@ TEST(CheckpointFormat, ScenarioSectionIsCheckedByItsReader) {
     gauge.gauge_left = {0, 9};
     EXPECT_NE(refusal_of(platen_section(gauge)).find("lateral gauge names particle 9 of 7"),
               std::string::npos);
+    PlatenRecorder region = recorder_of();
+    region.gauge_reference.pop_back();
+    EXPECT_NE(refusal_of(platen_section(region))
+                  .find("the gauge region has 2 particles but 1 reference positions"),
+              std::string::npos)
+        << refusal_of(platen_section(region));
+    PlatenRecorder peak = recorder_of();
+    peak.peak_state.particles = Particles{};
+    EXPECT_NE(refusal_of(platen_section(peak)).find("the peak's state holds 0 particles, not 7"),
+              std::string::npos)
+        << refusal_of(platen_section(peak));
 }
 
 TEST(CaseFingerprint, ChangesWithThePhysicsOnly) {

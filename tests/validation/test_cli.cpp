@@ -61,14 +61,16 @@ TEST(Cli, RunWritesTheReportAndRefusesANonEmptyDirectory) {
     const Outcome o = run_hfdem(args);
     ASSERT_EQ(o.exit_code, 0) << o.output;
     for (const char* name :
-         {"summary.json", "timeseries.csv", "cracks.csv", "particles.csv", "bonds.csv"})
+         {"summary.json", "timeseries.csv", "cracks.csv", "particles.csv", "bonds.csv",
+          "snapshots.pvd", "snapshots/peak_particles.vtp", "snapshots/final_particles.vtp"})
         EXPECT_TRUE(fs::exists(dir / "out" / name)) << name;
     nlohmann::json summary;
     std::ifstream(dir / "out" / "summary.json") >> summary;
-    for (const char* key :
-         {"scenario", "particles", "bonds", "porosity", "steps", "time_step_s", "simulated_time_s",
-          "wall_time_s", "threads", "ucs_mpa", "specimen_young_modulus_gpa",
-          "specimen_poisson_ratio", "cracks_tensile", "cracks_shear"})
+    for (const char* key : {"scenario", "particles", "bonds", "porosity", "steps", "time_step_s",
+                            "simulated_time_s", "wall_time_s", "threads", "ucs_mpa",
+                            "specimen_young_modulus_gpa", "specimen_poisson_ratio",
+                            "specimen_young_modulus_gauge_gpa", "specimen_poisson_ratio_gauge",
+                            "gauge_region_particles", "cracks_tensile", "cracks_shear"})
         EXPECT_TRUE(summary.contains(key)) << key;
     EXPECT_EQ(summary["scenario"], "ucs");
 

@@ -3,7 +3,11 @@
 #include "core/constants.hpp"
 #include "io/case_config.hpp"
 #include "scenarios/platen_test.hpp"
+#include "support/scratch_directory.hpp"
+#include "support/vtk_reader.hpp"
 
+#include <cmath>
+#include <filesystem>
 #include <gtest/gtest.h>
 
 using namespace hfdem;
@@ -82,6 +86,10 @@ TEST(PlatenScenarios, ElasticFitOfALinearCurveIsExact) {
         s.axial_strain = 1e-5 * k;
         s.axial_stress = 70e9 * s.axial_strain;
         s.lateral_strain = 0.25 * s.axial_strain;
+        // The gauge region strains less than the platens' closure (no platen contacts)
+        // and widens by another ratio.
+        s.gauge_axial_strain = 0.9 * s.axial_strain;
+        s.gauge_lateral_strain = 0.2 * s.gauge_axial_strain;
         samples.push_back(s);
     }
     samples.push_back({});
@@ -89,4 +97,53 @@ TEST(PlatenScenarios, ElasticFitOfALinearCurveIsExact) {
     ASSERT_TRUE(fit.valid);
     EXPECT_NEAR(fit.young_modulus, 70e9, 1e-6 * 70e9);
     EXPECT_NEAR(fit.poisson_ratio, 0.25, 1e-9);
+    ASSERT_TRUE(fit.gauge_valid);
+    EXPECT_NEAR(fit.gauge_young_modulus, 70e9 / 0.9, 1e-6 * 70e9);
+    EXPECT_NEAR(fit.gauge_poisson_ratio, 0.2, 1e-9);
+}
+
+// A UCS run writes its snapshots at the peak and at the end, listed in snapshots.pvd, and
+// reports the gauge region's E and nu beside the platen/edge ones.
+TEST(PlatenScenarios, UcsWritesPeakAndFinalSnapshots) {
+    const CaseConfig config = small_case(ScenarioKind::ucs);
+    RunOptions options = quiet_single_thread();
+    const std::filesystem::path out = hfdem::test::scratch_directory("PlatenScenarios", "ucs");
+    options.output_dir = out;
+    const ScenarioResult result = run_ucs(config, options);
+    write_scenario_result(out, result);
+
+    ASSERT_EQ(result.snapshots.size(), 2u);
+    EXPECT_EQ(result.snapshots[0].label, "peak");
+    EXPECT_EQ(result.snapshots[1].label, "final");
+    const double peak_strain = result.summary["peak_axial_strain"].get<double>();
+    const double final_strain = result.summary["final_axial_strain"].get<double>();
+    ASSERT_GT(final_strain, peak_strain);
+    EXPECT_LT(result.snapshots[0].step, result.snapshots[1].step);
+    EXPECT_DOUBLE_EQ(result.snapshots[1].time, result.summary["simulated_time_s"].get<double>());
+    // The platen's travel gives the peak's time: strain = rate x time at a constant rate.
+    EXPECT_NEAR(result.snapshots[0].time / result.snapshots[1].time, peak_strain / final_strain,
+                1e-9);
+
+    const auto entries = hfdem::test::read_pvd(out / "snapshots.pvd");
+    const auto datasets = hfdem::test::read_pvd_datasets(out / "snapshots.pvd");
+    ASSERT_EQ(datasets.size(), entries.size());
+    int peak_files = 0, final_files = 0;
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+        EXPECT_TRUE(std::filesystem::exists(out / entries[e].file)) << entries[e].file;
+        const bool peak = entries[e].file.rfind("snapshots/peak_", 0) == 0;
+        (peak ? peak_files : final_files)++;
+        EXPECT_DOUBLE_EQ(entries[e].timestep, result.snapshots[peak ? 0 : 1].time);
+        if (entries[e].file.find("_particles.vtp") != std::string::npos)
+            EXPECT_EQ(datasets[e].number_of_points, result.summary["particles"].get<std::size_t>());
+    }
+    // particles, bonds and cracks at both (the test breaks bonds before the peak).
+    EXPECT_EQ(peak_files, 3);
+    EXPECT_EQ(final_files, 3);
+
+    // The gauge region's readings: present, and a compressed specimen that widens.
+    EXPECT_GT(result.summary["gauge_region_particles"].get<int>(), 10);
+    ASSERT_TRUE(result.summary["specimen_poisson_ratio_gauge"].is_number());
+    EXPECT_GT(result.summary["specimen_poisson_ratio_gauge"].get<double>(), 0.0);
+    EXPECT_LT(result.summary["specimen_poisson_ratio_gauge"].get<double>(), 1.0);
+    EXPECT_GT(result.summary["specimen_young_modulus_gauge_gpa"].get<double>(), 5.0);
 }
