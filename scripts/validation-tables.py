@@ -10,16 +10,17 @@ hfdem program into DIR/<name>/, `--jobs` at a time with `--threads` each (defaul
 1), then prints the Markdown tables of docs/validation.md ("Calibration" and
 "Permeability") with each run's wall time. A run whose summary.json is complete (not
 interrupted) is not run again and an unfinished one continues from its checkpoint
-(`hfdem run --resume`), so the script continues an interrupted set and
-`--table-only` prints the tables of the runs there are.
+(`hfdem run --resume`; scripts/calibration_runs.py), so the script continues an
+interrupted set and `--table-only` prints the tables of the runs there are.
 """
 
 import argparse
 import concurrent.futures
-import json
 import pathlib
 import subprocess
 import sys
+
+from calibration_runs import run_case, summary_of
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CASES = ROOT / "examples" / "calibration"
@@ -50,29 +51,9 @@ PROPERTIES = [
 ]
 
 
-def summary_of(run_dir):
-    """The run's summary, or None when it is missing or the run did not finish."""
-    path = run_dir / "summary.json"
-    try:
-        summary = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
-    return None if summary.get("interrupted", True) else summary
-
-
 def run_one(hfdem, out, name, threads):
     case, extra = RUNS[name]
-    run_dir = out / name
-    if summary_of(run_dir) is not None:
-        return name, "kept"
-    # An unfinished run continues from its checkpoint.
-    how = "--resume" if (run_dir / "checkpoint.bin").exists() else "--overwrite"
-    command = [str(hfdem), "run", str(CASES / case), "--out", str(run_dir), "--threads",
-               str(threads), "--quiet", how, *extra]
-    run_dir.mkdir(parents=True, exist_ok=True)
-    with open(run_dir.parent / f"{name}.log", "w") as log:
-        result = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT)
-    return name, "ran" if result.returncode == 0 else f"failed ({result.returncode})"
+    return name, run_case(hfdem, CASES / case, out / name, threads, extra)
 
 
 def number(summary, key, digits):
@@ -121,12 +102,16 @@ def permeability_table(runs):
         s = runs.get(name)
         if s is None:
             continue
+        k = f"{s['permeability_m2']:.3g}"
         rows.append(f"| {label} | {s['particles']:,} | {s['domains']:,} | "
-                    f"**{s['permeability_m2']:.3g}** | {s['permeability_before_settling_m2']:.3g} | "
+                    f"{k if 'confined' in name else '**' + k + '**'} | {s['permeability_before_settling_m2']:.3g} | "
                     f"{s['lattice_estimate_m2']:.3g} | {s['time_to_steady_state_s']:,.0f} s | "
                     f"{s['flow_imbalance_relative']:.0e} | "
                     f"{s['fluid_balance_relative_error']:.0e} | {s['wall_time_s']:,.0f} s |")
-    return "\n".join(rows)
+    steps = [f"{name} {s['coupled_steps']:,} coupled"
+             + (f", {s['confinement_steps']:,} confinement" if s['confinement_steps'] else "")
+             for name, s in runs.items() if name.startswith("permeability") and s]
+    return "\n".join(rows) + f"\n\nSteps: {'; '.join(steps)}."
 
 
 def main():

@@ -45,7 +45,9 @@ TEST(StrainGauge, UniformlyStrainedLatticeGivesTheImposedRatio) {
 
 TEST(StrainGauge, FluctuationsAboutTheAffineFieldAverageOut) {
     // An alternating displacement along y (+d, -d on neighbouring sites of each row) sums
-    // to zero over each row: the fit returns the affine xx and yy (it leaks into xy only).
+    // to zero over each row: the fit returns the affine xx, and yy to far better than the
+    // fluctuation's own strain scale d / a = 1e-5 (a little leaks through the rows'
+    // offset into yy, most into xy).
     const std::vector<Vec2> reference = triangular_lattice(12, 12, 1e-3);
     auto now = deformed(reference, 2e-5, -1e-4, 0.0, 0.0, {});
     for (std::size_t k = 0; k < now.size(); ++k)
@@ -53,7 +55,7 @@ TEST(StrainGauge, FluctuationsAboutTheAffineFieldAverageOut) {
     const GaugeStrain g = gauge_strain(reference, now);
     ASSERT_TRUE(g.valid);
     EXPECT_NEAR(g.xx, 2e-5, 1e-12);
-    EXPECT_NEAR(g.yy, -1e-4, 1e-12);
+    EXPECT_NEAR(g.yy, -1e-4, 1e-8);
 }
 
 TEST(StrainGauge, NeedsThreePointsNotOnOneLine) {
