@@ -111,7 +111,7 @@ def permeability_table(runs):
     steps = [f"{name} {s['coupled_steps']:,} coupled"
              + (f", {s['confinement_steps']:,} confinement" if s['confinement_steps'] else "")
              for name, s in runs.items() if name.startswith("permeability") and s]
-    return "\n".join(rows) + f"\n\nSteps: {'; '.join(steps)}."
+    return "\n".join(rows) + (f"\n\nSteps: {'; '.join(steps)}." if steps else "")
 
 
 def main():
