@@ -15,12 +15,14 @@
 #include "scenarios/case_batch_mpi.hpp"
 #include "scenarios/case_batch_slurm.hpp"
 #include "scenarios/case_sweep.hpp"
+#include "scenarios/mechanics_calibration.hpp"
 #include "scenarios/permeability_calibration.hpp"
 #include "scenarios/run_case.hpp"
 #include "scenarios/run_scenario.hpp"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <fmt/format.h>
 #include <fstream>
@@ -215,6 +217,76 @@ int command_calibrate_permeability(const std::string& case_file, const std::stri
         return exit_run_error;
     }
     std::cout << fmt::format("w0_m = {:.6g}\n", last.zero_load_aperture);
+    return 0;
+}
+
+// The --target-* options of `calibrate mechanics`, in the units their names carry.
+struct MechanicsTargetArguments {
+    double young_modulus_gpa = 0.0;
+    double poisson_ratio = 0.0;
+    double ucs_mpa = 0.0;
+    double tensile_strength_mpa = 0.0;
+};
+
+int command_calibrate_mechanics(const std::string& case_file, const std::string& out_dir,
+                                const MechanicsTargetArguments& targets,
+                                hfdem::MechanicsCalibrationOptions calibration, int threads,
+                                bool quiet, bool overwrite) {
+    calibration.targets = {targets.young_modulus_gpa * hfdem::gpa, targets.poisson_ratio,
+                           targets.ucs_mpa * hfdem::mpa, targets.tensile_strength_mpa * hfdem::mpa};
+    const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
+    hfdem::check_mechanics_calibration(config, calibration);
+    hfdem::validate_case_with_specimen(config); // before anything is written
+    if (!out_dir.empty())
+        hfdem::prepare_output_directory(out_dir, hfdem::output_mode(false, overwrite));
+    hfdem::install_stop_signal_handlers();
+    hfdem::RunOptions options;
+    options.threads = threads;
+    options.stop_signal = hfdem::requested_stop_signal;
+    int count = 0;
+    const auto progress = [&](const hfdem::MechanicsRun& run) {
+        if (!quiet)
+            std::cerr << fmt::format("[calibrate] {}/{}: {}\n", ++count, calibration.max_runs,
+                                     hfdem::describe_run(run));
+    };
+    const hfdem::MechanicsCalibration result =
+        hfdem::calibrate_mechanics(config, calibration, options, progress);
+    if (!out_dir.empty()) {
+        nlohmann::ordered_json summary =
+            hfdem::mechanics_calibration_summary(config, result, calibration);
+        summary["case_file"] = case_file;
+        hfdem::write_file_atomically(std::filesystem::path(out_dir) / "calibration.json",
+                                     summary.dump(2) + "\n");
+        if (!quiet)
+            std::cerr << "wrote " << out_dir << "/calibration.json\n";
+    }
+    if (result.stop_signal != 0) {
+        std::cerr << fmt::format("hfdem: calibrate mechanics: {} after {} completed runs\n",
+                                 hfdem::stop_signal_name(result.stop_signal), result.runs.size());
+        return 128 + result.stop_signal;
+    }
+    std::cout << hfdem::fitted_rock_table(config, result);
+    if (!result.error.empty()) {
+        std::cerr << fmt::format("hfdem: calibrate mechanics: {}: a run failed after {} "
+                                 "completed runs: {}; the [rock] table on stdout is the best "
+                                 "point found before it\n",
+                                 case_file, result.runs.size(), result.error);
+        return exit_run_error;
+    }
+    if (!result.converged) {
+        std::string missed;
+        for (std::size_t k = 0; k < 4; ++k)
+            if (!result.within_tolerance[k])
+                missed += fmt::format("{}{}{}", missed.empty() ? "" : ", ",
+                                      hfdem::mechanics_target_keys[k],
+                                      result.reachable[k] ? "" : " (unreachable)");
+        std::cerr << fmt::format(
+            "hfdem: calibrate mechanics: {}: not converged in {} runs (tolerance {:.3g} %){}{}; "
+            "the [rock] table on stdout is the best point found\n",
+            case_file, result.runs.size(), 100.0 * calibration.tolerance,
+            missed.empty() ? "" : ": off target: ", missed);
+        return exit_run_error;
+    }
     return 0;
 }
 
@@ -442,6 +514,57 @@ int main(int argc, char** argv) {
     calibrate_permeability->add_flag("--quiet", quiet, "no progress lines on stderr");
     calibrate_permeability->add_flag("--ascii-vtk", ascii_vtk, ascii_vtk_help);
 
+    MechanicsTargetArguments mechanics_targets;
+    hfdem::MechanicsCalibrationOptions mechanics;
+    std::vector<double> stiffness_ratio_range;
+    auto* calibrate_mechanics = calibrate->add_subcommand(
+        "mechanics",
+        "find the particle modulus, stiffness ratio and bond strengths (rock.young_modulus_gpa, "
+        "rock.stiffness_ratio, rock.tensile_strength_mpa, rock.shear_strength_mpa) for which "
+        "the case's UCS test and its Brazilian test give target E, nu, UCS and tensile "
+        "strength (docs/calibration.md)");
+    calibrate_mechanics->add_option("case", case_file, "case file (TOML), scenario ucs")
+        ->required();
+    // Required, but checked after parsing (with the other input errors, exit code 2).
+    const std::array<CLI::Option*, 4> target_options = {
+        calibrate_mechanics->add_option("--target-young-modulus-gpa",
+                                        mechanics_targets.young_modulus_gpa,
+                                        "target Young's modulus of the UCS test, GPa"),
+        calibrate_mechanics->add_option("--target-poisson-ratio", mechanics_targets.poisson_ratio,
+                                        "target Poisson's ratio of the UCS test"),
+        calibrate_mechanics->add_option("--target-ucs-mpa", mechanics_targets.ucs_mpa,
+                                        "target UCS, MPa"),
+        calibrate_mechanics->add_option("--target-tensile-strength-mpa",
+                                        mechanics_targets.tensile_strength_mpa,
+                                        "target tensile strength of the Brazilian test, MPa")};
+    calibrate_mechanics->add_option("--out", out_dir, "output directory: calibration.json");
+    calibrate_mechanics->add_flag("--overwrite", overwrite,
+                                  "allow writing into a non-empty directory");
+    calibrate_mechanics
+        ->add_option("--tolerance", mechanics.tolerance,
+                     "converged when every |measured / target - 1| <= this")
+        ->capture_default_str();
+    calibrate_mechanics
+        ->add_option("--max-runs", mechanics.max_runs,
+                     "runs of a test (UCS or Brazilian, any size) at most")
+        ->capture_default_str();
+    calibrate_mechanics
+        ->add_option("--search-scale", mechanics.search_scale,
+                     "the UCS specimen of the search: the case's width and height x this (1: "
+                     "search at full size); results are confirmed at full size")
+        ->capture_default_str();
+    calibrate_mechanics
+        ->add_option("--stiffness-ratio-range", stiffness_ratio_range,
+                     "MIN MAX: the interval the stiffness ratio k_s / k_n is searched in "
+                     "(default 0.02 2)")
+        ->expected(2);
+    calibrate_mechanics
+        ->add_option("--threads", threads,
+                     "OpenMP threads; with 2 or more the tests of a parameter point run at "
+                     "the same time")
+        ->check(CLI::Range(1, 1024));
+    calibrate_mechanics->add_flag("--quiet", quiet, "no progress lines on stderr");
+
     CasesArguments cases_args;
     auto* cases = app.add_subcommand(
         "cases", "run a batch of cases (default: the 12 reference cases) as child runs into "
@@ -528,6 +651,23 @@ int main(int argc, char** argv) {
         if (calibrate_permeability->parsed())
             return command_calibrate_permeability(case_file, out_dir, calibration, threads, quiet,
                                                   overwrite, ascii_vtk);
+        if (calibrate_mechanics->parsed()) {
+            std::vector<hfdem::InputIssue> missing;
+            for (const CLI::Option* option : target_options)
+                if (option->count() == 0)
+                    missing.push_back({option->get_name(), 0, "",
+                                       "missing: expected the " + option->get_description() +
+                                           "; calibrate mechanics needs all four --target-* "
+                                           "options"});
+            if (!missing.empty())
+                throw hfdem::InputError(std::move(missing));
+            if (!stiffness_ratio_range.empty()) {
+                mechanics.min_stiffness_ratio = stiffness_ratio_range[0];
+                mechanics.max_stiffness_ratio = stiffness_ratio_range[1];
+            }
+            return command_calibrate_mechanics(case_file, out_dir, mechanics_targets, mechanics,
+                                               threads, quiet, overwrite);
+        }
         if (cases->parsed())
             return command_cases(cases_args);
         if (sweep->parsed())

@@ -143,6 +143,15 @@ std::string resolved_case_toml(const CaseConfig& config, std::string_view header
     return out;
 }
 
+std::string case_table_toml(const CaseConfig& config, std::string_view table) {
+    std::string out = fmt::format("[{}]\n", table);
+    const std::string prefix = std::string(table) + ".";
+    for (const CaseEntry& e : case_entries(config))
+        if (e.path.starts_with(prefix) && e.path.find('.', prefix.size()) == std::string::npos)
+            out += fmt::format("{} = {}\n", e.path.substr(prefix.size()), toml_text(e.value));
+    return out;
+}
+
 nlohmann::ordered_json case_entries_json(const CaseConfig& config) {
     auto out = nlohmann::ordered_json::object();
     for (const CaseEntry& e : case_entries(config))

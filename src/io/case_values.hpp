@@ -35,6 +35,9 @@ std::vector<CaseEntry> case_entries(const CaseConfig& config);
 // lines, each starting with "# ").
 std::string resolved_case_toml(const CaseConfig& config, std::string_view header);
 
+// One table of the entries ("rock": "[rock]" and its keys, as in resolved_case_toml).
+std::string case_table_toml(const CaseConfig& config, std::string_view table);
+
 // The entries as a JSON object {"rock.young_modulus_gpa": 66.0, ...}.
 nlohmann::ordered_json case_entries_json(const CaseConfig& config);
 
