@@ -558,6 +558,14 @@ int main(int argc, char** argv) {
                      "MIN MAX: the interval the stiffness ratio k_s / k_n is searched in "
                      "(default 0.02 2)")
         ->expected(2);
+    std::string elastic_reading = "pre-crack";
+    calibrate_mechanics
+        ->add_option("--elastic-reading", elastic_reading,
+                     "where the UCS test's E and nu are read: pre-crack (the case's elastic "
+                     "window ended at the first bond failure) or case (the case's window, "
+                     "as hfdem run reports them)")
+        ->check(CLI::IsMember({"pre-crack", "case"}))
+        ->capture_default_str();
     calibrate_mechanics
         ->add_option("--threads", threads,
                      "OpenMP threads; with 2 or more the tests of a parameter point run at "
@@ -665,6 +673,9 @@ int main(int argc, char** argv) {
                 mechanics.min_stiffness_ratio = stiffness_ratio_range[0];
                 mechanics.max_stiffness_ratio = stiffness_ratio_range[1];
             }
+            mechanics.elastic_reading = elastic_reading == "case"
+                                            ? hfdem::ElasticReading::case_window
+                                            : hfdem::ElasticReading::pre_crack;
             return command_calibrate_mechanics(case_file, out_dir, mechanics_targets, mechanics,
                                                threads, quiet, overwrite);
         }

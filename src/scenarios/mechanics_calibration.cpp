@@ -82,6 +82,7 @@ struct RunJob {
     CalibrationTest test;
     CalibrationSize size;
     CaseConfig config;
+    ElasticReading reading = ElasticReading::pre_crack;
 };
 
 struct JobOutcome {
@@ -93,7 +94,8 @@ struct JobOutcome {
 // fitted"): the case's elastic fit ended at the first bond failure, where the structure
 // of the model holds (E proportional to E_p, nu a function of alpha); and the case's own
 // 10-50 % reading, which `hfdem run` reports, for the record.
-void read_ucs_test(const PlatenTestRun& test, const CaseConfig& config, MechanicsRun& r) {
+void read_ucs_test(const PlatenTestRun& test, const CaseConfig& config, ElasticReading reading,
+                   MechanicsRun& r) {
     const auto& samples = test.samples;
     const double peak = samples[test.peak_index].axial_stress;
     std::size_t first = samples.size();
@@ -107,7 +109,9 @@ void read_ucs_test(const PlatenTestRun& test, const CaseConfig& config, Mechanic
     const auto window =
         pre_crack_window(loading.elastic_fit_low, loading.elastic_fit_high, first_crack);
     const ElasticWindow used =
-        window ? *window : ElasticWindow{loading.elastic_fit_low, loading.elastic_fit_high};
+        window && reading == ElasticReading::pre_crack
+            ? *window
+            : ElasticWindow{loading.elastic_fit_low, loading.elastic_fit_high};
     const ElasticFit fit = fit_elastic(samples, test.peak_index, used.low, used.high);
     const ElasticFit standard =
         fit_elastic(samples, test.peak_index, loading.elastic_fit_low, loading.elastic_fit_high);
@@ -138,7 +142,7 @@ JobOutcome execute(const RunJob& job, const RunOptions& options) {
         if ((o.stop_signal = test.result.stop_signal) != 0)
             return o; // a partial test is no measurement
         r.particles = test.result.summary.at("particles").get<std::size_t>();
-        read_ucs_test(test, job.config, r);
+        read_ucs_test(test, job.config, job.reading, r);
     } else {
         const ScenarioResult result = run_brazilian(job.config, options);
         if ((o.stop_signal = result.stop_signal) != 0)
@@ -372,6 +376,8 @@ MechanicsCalibration calibrate_mechanics(const CaseConfig& ucs,
         const auto room = static_cast<std::size_t>(options.max_runs) - out.runs.size();
         if (jobs.size() > room)
             jobs.resize(room);
+        for (RunJob& job : jobs)
+            job.reading = options.elastic_reading;
         std::vector<MechanicsRun> done;
         std::vector<JobOutcome> outcomes;
         try {
@@ -595,6 +601,8 @@ nlohmann::ordered_json mechanics_calibration_summary(const CaseConfig& ucs,
     s["max_runs"] = options.max_runs;
     s["search_scale"] = options.search_scale;
     s["stiffness_ratio_range"] = {options.min_stiffness_ratio, options.max_stiffness_ratio};
+    s["elastic_reading"] =
+        options.elastic_reading == ElasticReading::pre_crack ? "pre-crack" : "case";
     s["size_ratios"] = {{"young_modulus", calibration.size_ratios[0]},
                         {"poisson_ratio", calibration.size_ratios[1]},
                         {"ucs", calibration.size_ratios[2]}};

@@ -24,6 +24,16 @@ struct MechanicsTargets {
     double tensile_strength = 0.0; // sigma_t, Pa (Brazilian test)
 };
 
+// Which part of the UCS test's stress-strain curve E and nu are read from.
+enum class ElasticReading {
+    // The case's window (loading.elastic_fit_low/high) ended at the first bond failure:
+    // E proportional to E_p, nu a function of alpha alone (docs/calibration.md).
+    pre_crack,
+    // The case's window as it is (10-50 % of the peak), as `hfdem run` reports E and nu;
+    // bonds that break in it make nu depend on the strengths too.
+    case_window,
+};
+
 struct MechanicsCalibrationOptions {
     MechanicsTargets targets;
     double tolerance = 0.05; // converged when every |measured / target - 1| <= tolerance
@@ -36,6 +46,7 @@ struct MechanicsCalibrationOptions {
     // The interval the stiffness ratio is searched in (the schema only asks alpha > 0).
     double min_stiffness_ratio = 0.02;
     double max_stiffness_ratio = 2.0;
+    ElasticReading elastic_reading = ElasticReading::pre_crack;
 };
 
 // The fitted micro-parameters, SI.
@@ -136,7 +147,8 @@ calibrate_mechanics(const CaseConfig& ucs, const MechanicsCalibrationOptions& op
 // calibration.json: targets, achieved, parameters (the fitted rock keys),
 // ucs_test_at_full_size (of achieved), converged,
 // reachable and within_tolerance (per target), runs, then tolerance, max_runs,
-// search_scale, stiffness_ratio_range, size_ratios, interrupted, error, wall_time_s.
+// search_scale, stiffness_ratio_range, elastic_reading, size_ratios, interrupted, error,
+// wall_time_s.
 // The parameters under their key names in `ucs`, the case calibrated.
 nlohmann::ordered_json mechanics_calibration_summary(const CaseConfig& ucs,
                                                      const MechanicsCalibration& calibration,
