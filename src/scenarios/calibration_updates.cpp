@@ -82,6 +82,15 @@ double rising_response_step(const std::vector<ResponsePoint>& history, double ta
     return scaling_step(last.x, last.f, target);
 }
 
+double relaxed_step(double current, double proposed, const std::vector<ResponsePoint>& history,
+                    double target) {
+    int overshoots = 0;
+    for (std::size_t k = 1; k < history.size(); ++k)
+        if ((history[k].f - target) * (history[k - 1].f - target) < 0.0)
+            ++overshoots;
+    return current + std::pow(0.5, overshoots) * (proposed - current);
+}
+
 double lattice_stiffness_ratio_step(double alpha, double nu, double target) {
     if (alpha >= 1.0 || nu <= 0.0)
         return nu < target ? 0.8 * alpha : 1.25 * alpha;

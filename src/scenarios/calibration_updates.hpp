@@ -42,6 +42,13 @@ struct ResponsePoint {
 // non-empty history.
 double rising_response_step(const std::vector<ResponsePoint>& history, double target);
 
+// The step from `current` towards `proposed` shortened by half for each time the
+// response overshot, i.e. each change of sign of (f - target) between consecutive points
+// of the history: a response steeper than the step's model makes the iteration swing
+// from one side of the target to the other, and this makes the swings shrink.
+double relaxed_step(double current, double proposed, const std::vector<ResponsePoint>& history,
+                    double target);
+
 // The first-order 2D disk-lattice Poisson's ratio: nu = c (1 - alpha) / (3 + alpha),
 // the affine value (c = 1) of a regular lattice of normal and shear springs with
 // alpha = k_s / k_n, scaled by c to the measured point. The alpha where this curve

@@ -508,14 +508,25 @@ MechanicsCalibration calibrate_mechanics(const CaseConfig& ucs,
             }
             return points;
         };
+        // Every point, whatever its other parameters: how often nu swung across its target.
+        const auto all_points = [&](double MicroParameters::*x, double SearchResult::*f) {
+            std::vector<ResponsePoint> points;
+            for (const SearchResult& h : history)
+                points.push_back({h.parameters.*x, h.*f});
+            return points;
+        };
         MicroParameters next = p;
         if (!out.reachable[1])
             next.stiffness_ratio = alpha_lo; // the closest to the target it can come
         else if (!met(now.poisson_ratio, search_targets.poisson_ratio))
             next.stiffness_ratio = round_significant(
-                stiffness_ratio_step(
-                    comparable(&MicroParameters::stiffness_ratio, &SearchResult::poisson_ratio),
-                    search_targets.poisson_ratio, alpha_lo, alpha_hi),
+                relaxed_step(
+                    p.stiffness_ratio,
+                    stiffness_ratio_step(
+                        comparable(&MicroParameters::stiffness_ratio, &SearchResult::poisson_ratio),
+                        search_targets.poisson_ratio, alpha_lo, alpha_hi),
+                    all_points(&MicroParameters::stiffness_ratio, &SearchResult::poisson_ratio),
+                    search_targets.poisson_ratio),
                 parameter_digits);
         std::vector<ResponsePoint> modulus_ratios; // E / E_p against alpha, every point
         for (const SearchResult& h : history)

@@ -185,3 +185,29 @@ TEST(CalibrationUpdates, ElasticWindowEndsAtTheFirstCrack) {
     EXPECT_FALSE(hfdem::pre_crack_window(0.1, 0.5, 0.03).has_value());
     EXPECT_FALSE(hfdem::pre_crack_window(0.1, 0.5, 0.0).has_value());
 }
+
+TEST(CalibrationUpdates, RelaxedStepHalvesWithEachOvershoot) {
+    // No overshoot yet (all below the target): the full step.
+    const std::vector<ResponsePoint> below = {{0.55, 0.18}, {0.5, 0.2}};
+    EXPECT_DOUBLE_EQ(hfdem::relaxed_step(0.5, 0.3, below, 0.25), 0.3);
+    // Two swings across the target: a quarter of the step.
+    const std::vector<ResponsePoint> swinging = {{0.55, 0.18}, {0.40, 0.42}, {0.62, 0.15}};
+    EXPECT_DOUBLE_EQ(hfdem::relaxed_step(0.62, 0.38, swinging, 0.25), 0.56);
+}
+
+TEST(CalibrationUpdates, RelaxationTamesASteepResponse) {
+    // nu falls steeply between alpha 0.4 and 0.55 (bonds breaking in the fit window):
+    // the lattice step, whose curve is much flatter, overshoots each time. With the
+    // relaxation the iteration still closes in on the target.
+    const auto nu = [](double a) { return 0.3 - 1.6 * (a - 0.47); };
+    const double target = 0.25, lo = 0.02, hi = 2.0;
+    std::vector<ResponsePoint> history = {{0.55, nu(0.55)}};
+    for (int k = 0; k < 12 && !hfdem::within_tolerance(history.back().f, target, 0.02); ++k) {
+        const ResponsePoint& last = history.back();
+        const std::vector<ResponsePoint> one = {last}; // no secant: the lattice step alone
+        const double a = hfdem::relaxed_step(
+            last.x, hfdem::stiffness_ratio_step(one, target, lo, hi), history, target);
+        history.push_back({a, nu(a)});
+    }
+    EXPECT_NEAR(history.back().f, target, 0.02 * target);
+}
