@@ -164,18 +164,27 @@ int command_pack(const std::string& case_file, const std::string& out_dir, bool 
     return 0;
 }
 
-int command_calibrate_permeability(const std::string& case_file, const std::string& out_dir,
-                                   const hfdem::PermeabilityCalibrationOptions& calibration,
-                                   int threads, bool quiet, bool overwrite, bool ascii_vtk) {
-    const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
-    hfdem::check_permeability_calibration(config, calibration);
-    hfdem::validate_case_with_specimen(config); // before anything is written
+// What a calibration does before its first run: the case checked with its specimen
+// (before anything is written), the output folder prepared, the stop signals caught,
+// and the options of every run.
+hfdem::RunOptions calibration_run_options(const hfdem::CaseConfig& config,
+                                          const std::string& out_dir, int threads, bool overwrite) {
+    hfdem::validate_case_with_specimen(config);
     if (!out_dir.empty())
         hfdem::prepare_output_directory(out_dir, hfdem::output_mode(false, overwrite));
     hfdem::install_stop_signal_handlers();
     hfdem::RunOptions options;
     options.threads = threads;
     options.stop_signal = hfdem::requested_stop_signal;
+    return options;
+}
+
+int command_calibrate_permeability(const std::string& case_file, const std::string& out_dir,
+                                   const hfdem::PermeabilityCalibrationOptions& calibration,
+                                   int threads, bool quiet, bool overwrite, bool ascii_vtk) {
+    const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
+    hfdem::check_permeability_calibration(config, calibration);
+    hfdem::RunOptions options = calibration_run_options(config, out_dir, threads, overwrite);
     options.output_dir = out_dir; // each trial's snapshots; the last trial's stay
     options.vtk_encoding = vtk_encoding(ascii_vtk);
     int count = 0;
@@ -236,13 +245,7 @@ int command_calibrate_mechanics(const std::string& case_file, const std::string&
                            targets.ucs_mpa * hfdem::mpa, targets.tensile_strength_mpa * hfdem::mpa};
     const hfdem::CaseConfig config = hfdem::load_case_file(case_file);
     hfdem::check_mechanics_calibration(config, calibration);
-    hfdem::validate_case_with_specimen(config); // before anything is written
-    if (!out_dir.empty())
-        hfdem::prepare_output_directory(out_dir, hfdem::output_mode(false, overwrite));
-    hfdem::install_stop_signal_handlers();
-    hfdem::RunOptions options;
-    options.threads = threads;
-    options.stop_signal = hfdem::requested_stop_signal;
+    const hfdem::RunOptions options = calibration_run_options(config, out_dir, threads, overwrite);
     int count = 0;
     const auto progress = [&](const hfdem::MechanicsRun& run) {
         if (!quiet)

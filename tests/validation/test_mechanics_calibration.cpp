@@ -1,8 +1,10 @@
 // Calibrating E_p, alpha, sigma_c and tau_c against target E, nu, UCS and sigma_t
 // (docs/calibration.md): a round trip on a small specimen, and `hfdem calibrate
 // mechanics` as a user meets it (errors, exit code 3, calibration.json, the [rock] table).
+#include "../support/quiet_run.hpp"
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "../support/tiny_cases.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
@@ -50,15 +52,8 @@ fs::path scratch(const std::string& name) {
     return hfdem::test::scratch_directory("calibrate-mechanics", name);
 }
 
-void write(const fs::path& path, const std::string& text) {
-    std::ofstream(path) << text;
-}
-
-hfdem::RunOptions quiet_run() {
-    hfdem::RunOptions options;
-    options.quiet = true;
-    return options;
-}
+using hfdem::test::quiet_run;
+using hfdem::test::write;
 
 std::string targets_arguments(double e_gpa, double nu, double ucs_mpa, double sigma_t_mpa) {
     return " --target-young-modulus-gpa " + std::to_string(e_gpa) + " --target-poisson-ratio " +

@@ -1,7 +1,9 @@
 // Calibrating w0 against a target permeability (docs/calibration-tests.md, "Calibrating
 // w0"): the iteration, and `hfdem calibrate permeability` as a user meets it.
+#include "../support/quiet_run.hpp"
 #include "../support/run_hfdem.hpp"
 #include "../support/scratch_directory.hpp"
+#include "../support/text_files.hpp"
 #include "../support/tiny_cases.hpp"
 #include "core/error.hpp"
 #include "io/case_config.hpp"
@@ -53,15 +55,8 @@ fs::path scratch(const std::string& name) {
     return hfdem::test::scratch_directory("calibrate", name);
 }
 
-void write(const fs::path& path, const std::string& text) {
-    std::ofstream(path) << text;
-}
-
-hfdem::RunOptions quiet_run() {
-    hfdem::RunOptions options;
-    options.quiet = true;
-    return options;
-}
+using hfdem::test::quiet_run;
+using hfdem::test::write;
 
 double permeability_of(const hfdem::CaseConfig& config) {
     return hfdem::run_permeability(config, quiet_run()).summary["permeability_m2"].get<double>();
