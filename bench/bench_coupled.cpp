@@ -34,9 +34,14 @@
 //    "steps_per_simulated_ms": 1e-3 / dt, "coupled_steps_per_s": S / median seconds,
 //    "minutes_per_100ms_of_injection": ...}  what a run of this model costs at the
 //                                           case's automatic step (the coupled rate)
-// and likewise for A.
-// Usage: bench_coupled [steps] [repeats] [models] [dashpot scheme]
-//   (models: "BA" (default), "B" or "A"; scheme: the default or e.g. semi_implicit)
+// and likewise for A. Every line of a timed run carries "flow_interval_steps" (k: the
+// multi-rate flow, docs/fluid-coupling.md); with several k the runs of each thread count
+// alternate between them (the set-up, with k = 1, is shared), so that they are compared
+// back to back.
+// Usage: bench_coupled [steps] [repeats] [models] [dashpot scheme] [flow intervals]
+//   (models: "BA" (default), "B" or "A"; scheme: pairwise_implicit (the default),
+//   semi_implicit or lagged; flow intervals: k values separated by commas, e.g. "1,4";
+//   default 1)
 #include "io/case_config.hpp"
 #include "model_b_specimen.hpp"
 #include "scenarios/specimen_setup.hpp"
@@ -319,8 +324,11 @@ TimedRun time_steps(Simulation& sim, std::int64_t steps) {
     const ApparentVolumeStatistics volumes_before = sim.fluid().statistics().volumes;
     const auto start = Clock::now();
     for (std::int64_t k = 0; k < steps; ++k) {
+        const std::int64_t flows = sim.fluid().statistics().flow_steps;
         sim.step();
-        run.cg_iterations += sim.fluid().statistics().last_step.cg_iterations;
+        // last_step is that of the last flow step (multi-rate flow: not every step).
+        if (sim.fluid().statistics().flow_steps != flows)
+            run.cg_iterations += sim.fluid().statistics().last_step.cg_iterations;
     }
     run.seconds = seconds_since(start);
     run.rebuilds = sim.neighbour_rebuilds() - rebuilds;
@@ -335,88 +343,130 @@ TimedRun time_steps(Simulation& sim, std::int64_t steps) {
     return run;
 }
 
-void run_model(const Model& m, std::int64_t steps, int repeats) {
-    const Prepared prep = prepare(m);
-    SimulationState dry = prep.state;
-    dry.fluid.enabled = false;
+// The k values of the command line ("1,4": 1 and 4).
+std::vector<std::int64_t> flow_intervals_argument(const char* text) {
+    std::vector<std::int64_t> ks;
+    const std::string list = text != nullptr ? text : "1";
+    for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t end = std::min(list.find(',', start), list.size());
+        const std::int64_t k = std::atoll(list.substr(start, end - start).c_str());
+        if (k < 1)
+            throw std::invalid_argument("flow intervals: expected integers >= 1, e.g. 1,4");
+        ks.push_back(k);
+        start = end + 1;
+    }
+    return ks;
+}
+
+// What the repeats of one (threads, k) measured.
+struct Measured {
+    std::vector<double> coupled, mechanics;
+    FluidSnapshot after;
+    std::int64_t changes = 0;
+    double max_ratio = 0.0;
+    std::int64_t flow_steps = 0, early_flow_steps = 0;
+    TimedRun wet_run, dry_run; // the last repeat's
+};
+
+void report(const Model& m, const Prepared& prep, std::int64_t steps, int threads, std::int64_t k,
+            const Measured& run) {
     const std::size_t particles = prep.state.particles.size();
     const auto rate = [&](double seconds) {
         return static_cast<double>(particles) * static_cast<double>(steps) / seconds;
     };
+    const double tc = median(run.coupled), tm = median(run.mechanics);
+    for (const auto& [kind, seconds, t, timed] :
+         {std::tuple{"coupled-", &run.coupled, tc, &run.wet_run},
+          std::tuple{"mechanics-", &run.mechanics, tm, &run.dry_run}}) {
+        nlohmann::ordered_json line;
+        line["benchmark"] = kind + m.name;
+        line["particles"] = particles;
+        line["threads"] = threads;
+        line["flow_interval_steps"] = k;
+        line["steps"] = steps;
+        line["particle_steps_per_s"] = rate(t);
+        line["seconds"] = *seconds;
+        line["neighbour_rebuilds"] = timed->rebuilds;
+        std::cout << line.dump() << std::endl;
+    }
+    nlohmann::ordered_json line;
+    line["benchmark"] = "stage-fluid-" + m.name;
+    line["threads"] = threads;
+    line["flow_interval_steps"] = k;
+    line["fraction_of_step"] = (tc - tm) / tc;
+    line["fluid_seconds_per_step"] = (tc - tm) / static_cast<double>(steps);
+    line["coupled_seconds_per_step"] = tc / static_cast<double>(steps);
+    line["mechanics_seconds_per_step"] = tm / static_cast<double>(steps);
+    line["topology_changes"] = run.changes;
+    line["flow_steps"] = run.flow_steps;
+    line["early_flow_steps"] = run.early_flow_steps;
+    line["max_aperture_m"] = run.after.max_aperture;
+    line["dt_over_explicit_bound"] = run.after.dt_over_bound;
+    line["max_dt_over_explicit_bound"] = run.max_ratio;
+    line["cg_iterations_per_step"] =
+        static_cast<double>(run.wet_run.cg_iterations) / static_cast<double>(steps);
+    line["borehole_pressure_pa"] = run.after.borehole_pressure;
+    // The stage's own timers, of the last repeat.
+    const FluidStageTimes& t = run.wet_run.times;
+    const double per_step = 1e3 / static_cast<double>(steps);
+    line["fluid_stage_ms_per_step_timed"] = t.total() * per_step;
+    // The apparent volumes (docs/fluid-coupling.md): domains updated per step, and how
+    // many of the steps updated every domain.
+    line["volume_domain_updates_per_step"] =
+        static_cast<double>(run.wet_run.volumes.domain_updates) / static_cast<double>(steps);
+    line["volume_full_passes"] = run.wet_run.volumes.full_passes;
+    line["volume_bound_misses"] = run.wet_run.volumes.bound_misses;
+    line["parts_ms_per_step"] = {
+        {"adjacency", t.adjacency * per_step}, {"topology", t.topology * per_step},
+        {"volumes", t.volumes * per_step},     {"apertures", t.apertures * per_step},
+        {"solve", t.solve * per_step},         {"forces", t.forces * per_step}};
+    std::cout << line.dump() << std::endl;
+    // Time to solution: the coupled rate at the case's own step (docs/performance.md).
+    const double dt = prep.state.time_step;
+    const double steps_per_second = static_cast<double>(steps) / tc;
+    nlohmann::ordered_json solution;
+    solution["benchmark"] = "time-to-solution-" + m.name;
+    solution["threads"] = threads;
+    solution["flow_interval_steps"] = k;
+    solution["time_step_s"] = dt;
+    solution["steps_per_simulated_ms"] = 1e-3 / dt;
+    solution["coupled_steps_per_s"] = steps_per_second;
+    solution["minutes_per_100ms_of_injection"] = 0.1 / dt / steps_per_second / 60.0;
+    std::cout << solution.dump() << std::endl;
+}
+
+void run_model(const Model& m, std::int64_t steps, int repeats,
+               const std::vector<std::int64_t>& ks) {
+    const Prepared prep = prepare(m);
+    SimulationState dry = prep.state;
+    dry.fluid.enabled = false;
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
-        std::vector<double> coupled, mechanics;
-        FluidSnapshot after;
-        std::int64_t changes = 0;
-        double max_ratio = 0.0;
-        TimedRun wet_run, dry_run;
+        std::vector<Measured> measured(ks.size());
         for (int r = 0; r < repeats; ++r) {
-            // Interleaved, so that a change of the machine's load hits both alike.
-            auto wet = restored(prep, prep.state);
-            const std::int64_t changes_before = wet->fluid().statistics().topology_changes;
-            wet_run = time_steps(*wet, steps);
-            coupled.push_back(wet_run.seconds);
-            after = fluid_snapshot(*wet);
-            changes = after.topology_changes - changes_before;
-            max_ratio = wet->fluid().statistics().max_explicit_stable_dt_ratio;
-            auto plain = restored(prep, dry);
-            dry_run = time_steps(*plain, steps);
-            mechanics.push_back(dry_run.seconds);
+            // Interleaved (coupled and mechanics, each k in turn), so that a change of the
+            // machine's load hits them alike.
+            for (std::size_t q = 0; q < ks.size(); ++q) {
+                Measured& run = measured[q];
+                Prepared with_k = prep;
+                with_k.fluid.flow_interval_steps = ks[q];
+                auto wet = restored(with_k, prep.state);
+                const FluidStageStatistics before = wet->fluid().statistics();
+                run.wet_run = time_steps(*wet, steps);
+                run.coupled.push_back(run.wet_run.seconds);
+                run.after = fluid_snapshot(*wet);
+                const FluidStageStatistics& stats = wet->fluid().statistics();
+                run.changes = run.after.topology_changes - before.topology_changes;
+                run.max_ratio = stats.max_explicit_stable_dt_ratio;
+                run.flow_steps = stats.flow_steps - before.flow_steps;
+                run.early_flow_steps = stats.early_flow_steps - before.early_flow_steps;
+                auto plain = restored(prep, dry);
+                run.dry_run = time_steps(*plain, steps);
+                run.mechanics.push_back(run.dry_run.seconds);
+            }
         }
-        const double tc = median(coupled), tm = median(mechanics);
-        for (const auto& [kind, seconds, t, run] :
-             {std::tuple{"coupled-", &coupled, tc, &wet_run},
-              std::tuple{"mechanics-", &mechanics, tm, &dry_run}}) {
-            nlohmann::ordered_json line;
-            line["benchmark"] = kind + m.name;
-            line["particles"] = particles;
-            line["threads"] = threads;
-            line["steps"] = steps;
-            line["particle_steps_per_s"] = rate(t);
-            line["seconds"] = *seconds;
-            line["neighbour_rebuilds"] = run->rebuilds;
-            std::cout << line.dump() << std::endl;
-        }
-        nlohmann::ordered_json line;
-        line["benchmark"] = "stage-fluid-" + m.name;
-        line["threads"] = threads;
-        line["fraction_of_step"] = (tc - tm) / tc;
-        line["fluid_seconds_per_step"] = (tc - tm) / static_cast<double>(steps);
-        line["coupled_seconds_per_step"] = tc / static_cast<double>(steps);
-        line["mechanics_seconds_per_step"] = tm / static_cast<double>(steps);
-        line["topology_changes"] = changes;
-        line["max_aperture_m"] = after.max_aperture;
-        line["dt_over_explicit_bound"] = after.dt_over_bound;
-        line["max_dt_over_explicit_bound"] = max_ratio;
-        line["cg_iterations_per_step"] =
-            static_cast<double>(wet_run.cg_iterations) / static_cast<double>(steps);
-        line["borehole_pressure_pa"] = after.borehole_pressure;
-        // The stage's own timers, of the last repeat.
-        const FluidStageTimes& t = wet_run.times;
-        const double per_step = 1e3 / static_cast<double>(steps);
-        line["fluid_stage_ms_per_step_timed"] = t.total() * per_step;
-        // The apparent volumes (docs/fluid-coupling.md): domains updated per step, and how
-        // many of the steps updated every domain.
-        line["volume_domain_updates_per_step"] =
-            static_cast<double>(wet_run.volumes.domain_updates) / static_cast<double>(steps);
-        line["volume_full_passes"] = wet_run.volumes.full_passes;
-        line["volume_bound_misses"] = wet_run.volumes.bound_misses;
-        line["parts_ms_per_step"] = {
-            {"adjacency", t.adjacency * per_step}, {"topology", t.topology * per_step},
-            {"volumes", t.volumes * per_step},     {"apertures", t.apertures * per_step},
-            {"solve", t.solve * per_step},         {"forces", t.forces * per_step}};
-        std::cout << line.dump() << std::endl;
-        // Time to solution: the coupled rate at the case's own step (docs/performance.md).
-        const double dt = prep.state.time_step;
-        const double steps_per_second = static_cast<double>(steps) / tc;
-        nlohmann::ordered_json solution;
-        solution["benchmark"] = "time-to-solution-" + m.name;
-        solution["threads"] = threads;
-        solution["time_step_s"] = dt;
-        solution["steps_per_simulated_ms"] = 1e-3 / dt;
-        solution["coupled_steps_per_s"] = steps_per_second;
-        solution["minutes_per_100ms_of_injection"] = 0.1 / dt / steps_per_second / 60.0;
-        std::cout << solution.dump() << std::endl;
+        for (std::size_t q = 0; q < ks.size(); ++q)
+            report(m, prep, steps, threads, ks[q], measured[q]);
     }
 }
 
@@ -430,7 +480,8 @@ int main(int argc, char** argv) {
     const Model a{"A", 2.5e-3, 66e9, 0.55, 15.8e6, 157.5e6, 7.028e-7, 150e-6};
     const std::string models = argc > 3 ? argv[3] : "BA";
     dashpot_scheme = bench::dashpot_scheme_argument(argc > 4 ? argv[4] : nullptr);
+    const std::vector<std::int64_t> ks = flow_intervals_argument(argc > 5 ? argv[5] : nullptr);
     for (const char name : models)
-        run_model(name == 'A' ? a : b, steps, repeats);
+        run_model(name == 'A' ? a : b, steps, repeats, ks);
     return 0;
 }

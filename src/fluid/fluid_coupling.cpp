@@ -34,6 +34,18 @@ double capacity_quantum(double width, double height, double thickness) {
     return std::ldexp(1.0, std::ilogb(width * height * thickness) + 1 - 53);
 }
 
+// The multi-rate flow needs an interval of at least one step, and a flow that is stable
+// over the interval's length: the implicit scheme (the explicit one is stable only below
+// V_r / (K_f sum C), which a k times longer step would exceed k times sooner).
+void check_flow_interval(const FluidParameters& parameters) {
+    if (parameters.flow_interval_steps < 1)
+        throw std::invalid_argument("FluidCoupling: flow_interval_steps must be at least 1");
+    if (parameters.flow_interval_steps > 1 &&
+        parameters.solver.scheme != FluidScheme::implicit_euler)
+        throw std::invalid_argument(
+            "FluidCoupling: flow_interval_steps > 1 needs the implicit scheme");
+}
+
 } // namespace
 
 void FluidCoupling::start(const FluidParameters& parameters, const Particles& particles,
@@ -43,6 +55,7 @@ void FluidCoupling::start(const FluidParameters& parameters, const Particles& pa
     if (!(parameters.separation_limit >= 0.0) || !(thickness > 0.0) || !(width > 0.0) ||
         !(height > 0.0))
         throw std::invalid_argument("FluidCoupling::start: bad separation limit or outline");
+    check_flow_interval(parameters);
     parameters_ = parameters;
     solver_ = PressureSolver(parameters.solver);
     width_ = width;
@@ -83,6 +96,9 @@ void FluidCoupling::start(const FluidParameters& parameters, const Particles& pa
     particle_forced_.assign(particles.size(), 0);
     forced_particles_.clear();
     contact_list_revision_ = unknown_revision;
+    flow_pending_steps_ = 0;
+    flow_pending_time_ = 0.0;
+    list_saturated_domains(); // the cavity: it may be compressed before the first flow step
     enabled_ = true;
 }
 
@@ -102,6 +118,7 @@ void FluidCoupling::saturate_all() {
     for (std::size_t d = 0; d < inventory_.size(); ++d)
         inventory_.fill_to_pressure(static_cast<int>(d), 0.0);
     volumes_.require_full_pass(); // every domain's state changed
+    list_saturated_domains();     // all of them: pressurised by the next compression
     balance_.start(inventory_);
 }
 
@@ -288,6 +305,7 @@ void FluidCoupling::set_solver_topology(std::span<const double> radius) {
     conductance_.resize(m);
     force_channels_.resize(m);
     domain_volume_scratch_.resize(inventory_.size());
+    flow_domains_.reserve(inventory_.size()); // no allocation between topology changes
     if (network_.domain_count() > 0)
         solver_.set_topology({network_.domain_count(), node_a_, node_b_});
 }
@@ -381,7 +399,8 @@ double FluidCoupling::side_pressure(std::int32_t side) const {
 // a side reservoir counts 0 there. E20 adds -(w/2)(P+ - P-) t s to both, with the
 // reservoir's pressure and no drag at a sealed side, and the moments -r_i f, +r_j f.
 // The tests check the regrouping against E19 summed over the corners.
-void FluidCoupling::compute_forces(const Particles& particles) {
+void FluidCoupling::compute_forces(const Particles& particles, const Bonds& bonds,
+                                   const Contacts& contacts, bool after_flow) {
     const double t = thickness_;
     const auto channels = network_.channels();
     channel_push_.resize(channels.size());
@@ -391,11 +410,16 @@ void FluidCoupling::compute_forces(const Particles& particles) {
     // The channels that can push: after a wet-region step, those of the touched domains
     // with a pressure and those of a side reservoir at a pressure (every other channel
     // has zero pressure on both sides), in increasing order, so that each particle sums
-    // its channels in the order of the full loop.
+    // its channels in the order of the full loop. Between flow steps the same from the
+    // domains that may be pressurised (a superset of the saturated ones, so the set is
+    // the same whichever superset: a resumed run pushes as an uninterrupted one).
     force_channels_.clear();
-    const std::size_t all = wet_region_step_ ? 0 : channels.size();
-    if (wet_region_step_) {
-        for (const int d : solver_.touched_domains())
+    const bool listed = wet_region_step_ || !after_flow;
+    const std::size_t all = listed ? 0 : channels.size();
+    if (listed) {
+        const std::span<const int> domains =
+            after_flow ? solver_.touched_domains() : std::span<const int>(flow_domains_);
+        for (const int d : domains)
             if (inventory_.pressure[at(d)] != 0.0)
                 for (const std::int32_t k : solver_.domain_channels(d))
                     force_channels_.insert(at(k));
@@ -405,6 +429,10 @@ void FluidCoupling::compute_forces(const Particles& particles) {
                 force_channels_.insert(at(k));
         }
     }
+    // Between flow steps E20's aperture is this step's (E15/E16), as a flow step has it.
+    if (!after_flow)
+        force_channels_.for_each(
+            [&](std::size_t k) { evaluate_channel(k, particles, bonds, contacts); });
     const auto push_of = [&](std::size_t k) {
         const FlowChannel& c = channels[k];
         ChannelPush& push = channel_push_[k];
@@ -420,7 +448,7 @@ void FluidCoupling::compute_forces(const Particles& particles) {
         const Vec2 delta = particles.position[at(c.j)] - particles.position[at(c.i)];
         push.s = perp(delta / norm(delta));
     };
-    if (wet_region_step_) {
+    if (listed) {
         force_channels_.for_each(push_of);
     } else {
         const auto m = static_cast<std::int64_t>(all);
@@ -454,7 +482,7 @@ void FluidCoupling::compute_forces(const Particles& particles) {
         fluid_moment_[j] += rj * push.drag;
     };
     // Channel by channel in increasing order: each particle sums in the full loop's order.
-    if (wet_region_step_)
+    if (listed)
         force_channels_.for_each(scatter);
     else
         for (std::size_t k = 0; k < all; ++k)
@@ -490,53 +518,91 @@ void FluidCoupling::step(const Particles& particles, Bonds& bonds, Contacts& con
         change_topology(particles);
         lap(times.topology);
     }
+    // The storage law every step (E17/E18 through the inventory): each domain's pressure
+    // follows its pore volume at this step's positions, whether or not the flow runs.
+    const std::int64_t saturations = inventory_.counters.saturated_without_inflow;
     volumes_.update(network_, inventory_, particles.position, thickness_);
     lap(times.volumes);
-    // The apertures: all of them for the explicit scheme, else those the solver asks for
-    // (timed with the solve).
-    ApertureSource apertures(*this, particles, bonds, contacts);
-    VolumeSource volumes(*this);
-    wet_region_step_ = parameters_.solver.scheme == FluidScheme::implicit_euler &&
-                       parameters_.solver.linear_solver == FluidLinearSolver::conjugate_gradient;
-    if (!wet_region_step_)
-        evaluate_all_apertures(particles, bonds, contacts);
-    lap(times.apertures);
-    const Injection injection{injection_rate_ != 0.0 ? network_.borehole_domain() : -1,
-                              injection_rate_};
-    side_inflow_rate_ = {};
-    if (network_.domain_count() > 0) {
-        statistics_.last_step =
-            wet_region_step_
-                ? solver_.step_wet_region(inventory_, conductance_, apertures,
-                                          parameters_.boundaries, injection, dt, balance_, &volumes)
-                : solver_.step(inventory_, conductance_, parameters_.boundaries, injection, dt,
-                               balance_);
-        // A CG stall inside the wet-region step falls back to the full step, which
-        // leaves no region: the forces then look at every channel.
-        wet_region_step_ = wet_region_step_ && solver_.last_step_was_wet_region();
-        const auto volumes = solver_.channel_volumes();
-        for (const std::int32_t channel : boundary_channels_) {
-            const auto k = static_cast<std::size_t>(channel);
-            // q from node_a to node_b: into the specimen when it leaves a reservoir.
-            if (!is_domain(node_a_[k]))
-                side_inflow_rate_[static_cast<std::size_t>(boundary_side(node_a_[k]))] +=
-                    volumes[k] / dt;
-            else if (!is_domain(node_b_[k]))
-                side_inflow_rate_[static_cast<std::size_t>(boundary_side(node_b_[k]))] -=
-                    volumes[k] / dt;
+    // Multi-rate flow: the flow runs once its interval is over, over the interval's
+    // summed length (backward Euler is stable for any step), or earlier when the
+    // pressurised set may have left the last flow step's region: a new network, or a
+    // domain the storage law saturated (docs/fluid-coupling.md, "Multi-rate flow").
+    flow_pending_time_ += dt;
+    ++flow_pending_steps_;
+    const bool interval_over = flow_pending_steps_ >= parameters_.flow_interval_steps;
+    const bool flow =
+        interval_over || changed || inventory_.counters.saturated_without_inflow != saturations;
+    if (flow) {
+        const double flow_dt = flow_pending_time_;
+        flow_pending_time_ = 0.0;
+        flow_pending_steps_ = 0;
+        ++statistics_.flow_steps;
+        if (!interval_over)
+            ++statistics_.early_flow_steps;
+        // The apertures: all of them for the explicit scheme, else those the solver asks
+        // for (timed with the solve).
+        ApertureSource apertures(*this, particles, bonds, contacts);
+        VolumeSource volumes(*this);
+        wet_region_step_ =
+            parameters_.solver.scheme == FluidScheme::implicit_euler &&
+            parameters_.solver.linear_solver == FluidLinearSolver::conjugate_gradient;
+        if (!wet_region_step_)
+            evaluate_all_apertures(particles, bonds, contacts);
+        lap(times.apertures);
+        const Injection injection{injection_rate_ != 0.0 ? network_.borehole_domain() : -1,
+                                  injection_rate_};
+        side_inflow_rate_ = {};
+        if (network_.domain_count() > 0) {
+            statistics_.last_step =
+                wet_region_step_ ? solver_.step_wet_region(inventory_, conductance_, apertures,
+                                                           parameters_.boundaries, injection,
+                                                           flow_dt, balance_, &volumes)
+                                 : solver_.step(inventory_, conductance_, parameters_.boundaries,
+                                                injection, flow_dt, balance_);
+            // A CG stall inside the wet-region step falls back to the full step, which
+            // leaves no region: the forces then look at every channel.
+            wet_region_step_ = wet_region_step_ && solver_.last_step_was_wet_region();
+            const auto volumes = solver_.channel_volumes();
+            for (const std::int32_t channel : boundary_channels_) {
+                const auto k = static_cast<std::size_t>(channel);
+                // q from node_a to node_b: into the specimen when it leaves a reservoir.
+                if (!is_domain(node_a_[k]))
+                    side_inflow_rate_[static_cast<std::size_t>(boundary_side(node_a_[k]))] +=
+                        volumes[k] / flow_dt;
+                else if (!is_domain(node_b_[k]))
+                    side_inflow_rate_[static_cast<std::size_t>(boundary_side(node_b_[k]))] -=
+                        volumes[k] / flow_dt;
+            }
+            const double bound = statistics_.last_step.explicit_stable_dt;
+            if (std::isfinite(bound) && bound > 0.0)
+                statistics_.max_explicit_stable_dt_ratio =
+                    std::max(statistics_.max_explicit_stable_dt_ratio, flow_dt / bound);
         }
-        const double bound = statistics_.last_step.explicit_stable_dt;
-        if (std::isfinite(bound) && bound > 0.0)
-            statistics_.max_explicit_stable_dt_ratio =
-                std::max(statistics_.max_explicit_stable_dt_ratio, dt / bound);
+        last_dt_ = flow_dt;
+        if (parameters_.flow_interval_steps > 1) {
+            // Until the next flow step only the domains of this one's region can be
+            // pressurised (a domain outside it gets no flow and is unsaturated).
+            if (wet_region_step_) {
+                const auto touched = solver_.touched_domains();
+                flow_domains_.assign(touched.begin(), touched.end());
+            } else {
+                list_saturated_domains();
+            }
+        }
+        lap(times.solve);
     }
-    lap(times.solve);
-    compute_forces(particles);
+    compute_forces(particles, bonds, contacts, flow);
     lap(times.forces);
     statistics_.volumes = volumes_.statistics();
-    last_dt_ = dt;
     time_ += dt;
     ++statistics_.steps;
+}
+
+void FluidCoupling::list_saturated_domains() {
+    flow_domains_.clear();
+    for (std::size_t d = 0; d < inventory_.size(); ++d)
+        if (inventory_.saturated(d))
+            flow_domains_.push_back(static_cast<int>(d));
 }
 
 double FluidCoupling::channel_flow_rate(std::size_t channel) const {
@@ -575,6 +641,9 @@ FluidState FluidCoupling::state() const {
         s.forced_force.push_back(fluid_force_[at(p)]);
         s.forced_moment.push_back(fluid_moment_[at(p)]);
     }
+    s.flow_pending_steps = flow_pending_steps_;
+    s.flow_pending_time = flow_pending_time_;
+    s.side_inflow_rate = side_inflow_rate_;
     return s;
 }
 
@@ -584,6 +653,7 @@ void FluidCoupling::restore(const FluidParameters& parameters, const FluidState&
     enabled_ = state.enabled;
     if (!enabled_)
         return;
+    check_flow_interval(parameters);
     list_broken_bonds(bonds);
     parameters_ = parameters;
     solver_ = PressureSolver(parameters.solver);
@@ -627,6 +697,13 @@ void FluidCoupling::restore(const FluidParameters& parameters, const FluidState&
         particle_forced_[p] = 1;
     }
     contact_list_revision_ = unknown_revision;
+    // Mid-interval: the phase as saved; the domains that may be pressurised until the
+    // next flow step, as every saturated one (the forces come out the same as from the
+    // last flow step's region, compute_forces).
+    flow_pending_steps_ = state.flow_pending_steps;
+    flow_pending_time_ = state.flow_pending_time;
+    side_inflow_rate_ = state.side_inflow_rate;
+    list_saturated_domains();
 }
 
 } // namespace hfdem

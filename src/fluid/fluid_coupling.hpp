@@ -20,6 +20,7 @@
 #include "model/contacts.hpp"
 #include "model/particles.hpp"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -44,6 +45,11 @@ struct FluidParameters {
     // implicit scheme and CG; the others update every domain every step) or
     // `every_step`, the reference. The results are the same bit for bit.
     VolumeUpdate volume_update = VolumeUpdate::lazy;
+    // Multi-rate flow (docs/fluid-coupling.md, "Multi-rate flow"): the flow (apertures,
+    // E14 and the backward-Euler pressure solve) runs every this many steps, over their
+    // summed length, while the storage law (E17/E18) and the forces (E19/E20) follow
+    // every step. 1: every step. Larger values need the implicit scheme.
+    std::int64_t flow_interval_steps = 1;
 };
 
 // Where the pair of one channel is held: bonds()[index] or contacts()[index].
@@ -74,6 +80,11 @@ struct FluidState {
     std::vector<std::int32_t> forced_particles;
     std::vector<Vec2> forced_force;
     std::vector<double> forced_moment;
+    // The phase of the multi-rate flow: steps and their summed length since the last flow
+    // step, and the side flow rates of that step (the mean over its interval).
+    std::int64_t flow_pending_steps = 0;
+    double flow_pending_time = 0.0;
+    std::array<double, 4> side_inflow_rate{};
 };
 
 // Wall-clock seconds spent in each part of the stage, cumulative since start() (the
@@ -94,6 +105,11 @@ struct FluidStageTimes {
 struct FluidStageStatistics {
     FluidStageTimes times;
     std::int64_t steps = 0;
+    // Steps that ran the flow (all of them when flow_interval_steps is 1), and those of
+    // them that came before their interval was over (a topology change or a domain the
+    // storage law saturated: the flow must know the new pressurised set).
+    std::int64_t flow_steps = 0;
+    std::int64_t early_flow_steps = 0;
     std::int64_t topology_changes = 0;
     double max_explicit_stable_dt_ratio = 0.0; // max over steps of dt / explicit bound
     FluidStepReport last_step;
@@ -143,9 +159,11 @@ class FluidCoupling {
     // others have exactly zero), each once.
     std::span<const std::int32_t> forced_particles() const { return forced_particles_; }
     std::span<const ChannelSource> channel_sources() const { return sources_; }
-    // Flow rate through each channel in the last step, from its plus to its minus side.
+    // Flow rate through each channel in the last flow step (the mean over its interval),
+    // from its plus to its minus side.
     double channel_flow_rate(std::size_t channel) const;
-    // Flow into the specimen through each side in the last step (m^3/s, negative: out).
+    // Flow into the specimen through each side in the last flow step, the mean over its
+    // interval (m^3/s, negative: out).
     const std::array<double, 4>& side_inflow_rate() const { return side_inflow_rate_; }
     // The network and the inventory after the last step, every domain's area and V_r at
     // that step's fluid stage: the domains the step left behind (dry, far from any
@@ -196,7 +214,13 @@ class FluidCoupling {
     // E15/E16 and E14 for one channel into aperture_ / conductance_.
     void evaluate_channel(std::size_t k, const Particles& particles, const Bonds& bonds,
                           const Contacts& contacts);
-    void compute_forces(const Particles& particles);
+    // E19/E20 from the current pressures. After a flow step over the channels its region
+    // (or the full step) says may push; between flow steps over those of the domains that
+    // may be pressurised (flow_domains_), with their apertures (E15/E16) at this step.
+    void compute_forces(const Particles& particles, const Bonds& bonds, const Contacts& contacts,
+                        bool after_flow);
+    // flow_domains_: every saturated domain (after a full step, a restore, a switch-on).
+    void list_saturated_domains();
     double side_pressure(std::int32_t side) const;
     bool sealed_side(std::int32_t side) const; // a specimen side with no_flow
 
@@ -248,6 +272,12 @@ class FluidCoupling {
     IndexSet force_channels_;      // after a wet-region step: the channels that may push
     std::vector<std::int32_t> forced_particles_;
     std::vector<std::uint8_t> particle_forced_; // per particle: in forced_particles_
+    // Multi-rate flow: steps and their summed length since the last flow step, and the
+    // domains that may be pressurised until the next one (a superset of the saturated
+    // domains: the last flow step's region, or all saturated ones).
+    std::int64_t flow_pending_steps_ = 0;
+    double flow_pending_time_ = 0.0;
+    std::vector<int> flow_domains_;
 };
 
 } // namespace hfdem

@@ -71,6 +71,9 @@ struct FluidConfig {
     // g_s as a fraction of r_min; at most numerics.neighbour_skin_fraction.
     double separation_limit_fraction = 0.5;
     PressureSolverOptions solver;
+    // The flow every this many steps, the storage law and the forces every step
+    // (FluidParameters::flow_interval_steps); more than 1 needs the implicit scheme.
+    std::int64_t flow_interval_steps = 1;
     // Per WallSide (left, right, bottom, top): drained at 0 Pa unless the case says
     // otherwise (the project's rule for the fracturing cases, docs/fluid-model.md).
     FluidBoundaries boundaries = {FluidBoundary{FluidBoundaryKind::fixed_pressure, 0.0},

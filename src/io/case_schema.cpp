@@ -382,6 +382,19 @@ std::vector<ConsistencyRule> make_rules() {
                                       scenario_name(in.config.scenario) + "\" needs a " +
                                       outline_name(needed) + " specimen"}};
                      }});
+    rules.push_back({{"fluid.flow_interval_steps", "fluid.scheme"},
+                     "`fluid.flow_interval_steps > 1` needs `fluid.scheme = \"implicit\"` (the "
+                     "explicit scheme is stable only below V_r / (K_f sum C)).",
+                     [](const RuleInput& in) -> std::vector<RuleViolation> {
+                         if (in.config.fluid.flow_interval_steps <= 1 ||
+                             in.config.fluid.solver.scheme == FluidScheme::implicit_euler)
+                             return {};
+                         return {{"fluid.flow_interval_steps",
+                                  "got " + std::to_string(in.config.fluid.flow_interval_steps) +
+                                      " with fluid.scheme = \"explicit\", expected 1: a "
+                                      "flow step k times longer is stable only with the "
+                                      "implicit scheme"}};
+                     }});
     rules.push_back({{"time.step_estimate", "damping.scheme"},
                      "`time.step_estimate = \"spectral\"` needs `damping.scheme = "
                      "\"pairwise_implicit\"` (the other schemes' limits involve the dashpots).",
@@ -848,6 +861,15 @@ CaseSchema make_schema() {
         "Linear solver of the implicit scheme: Jacobi-preconditioned CG (Cholesky when it "
         "stalls) or sparse Cholesky every step.",
         [](auto& c) -> auto& { return c.fluid.solver.linear_solver; }));
+    k.push_back(integer(
+        "fluid.flow_interval_steps", units::none, {ge(1.0), {}}, optional_key(),
+        "Multi-rate flow: the channel flow and the pressure solve run every this many "
+        "mechanical steps, over their summed length (backward Euler is stable for any "
+        "step), and earlier when the network changes or a domain saturates by compression; "
+        "the storage law (E17/E18) and the fluid forces (E19/E20) follow every step, so the "
+        "inventory stays exactly conserved. 1: the flow every step. More than 1 needs "
+        "fluid.scheme = \"implicit\" (docs/fluid-coupling.md, \"Multi-rate flow\").",
+        [](auto& c) -> auto& { return c.fluid.flow_interval_steps; }));
     k.push_back(choice<FluidBoundaryKind>(
         "fluid.boundary.left",
         {{"no_flow", FluidBoundaryKind::no_flow},

@@ -31,9 +31,10 @@ namespace hfdem {
 
 inline constexpr std::string_view checkpoint_magic = "HFDEMCKP";
 // 2: the fluid stage (FluidState) and the records' adjoining flags. 3: the scenario's
-// state as an opaque, versioned section. A file of another version is refused; there is
-// no conversion.
-inline constexpr std::uint32_t checkpoint_format_version = 4;
+// state as an opaque, versioned section. 4: one spring-state record. 5: the phase of the
+// multi-rate flow (FluidState: steps and time since the last flow step, its side flow
+// rates). A file of another version is refused; there is no conversion.
+inline constexpr std::uint32_t checkpoint_format_version = 5;
 inline constexpr std::size_t checkpoint_header_size = 32;
 inline constexpr std::size_t checkpoint_checksum_size = 8;
 // The name of the checkpoint in an output directory; only the latest is kept.

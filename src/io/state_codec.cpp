@@ -34,7 +34,7 @@ static_assert(aggregate_field_count<PairForce>() == 3 && sizeof(PairForce) == 32
               "PairForce changed: update the checkpoint codec and version");
 static_assert(aggregate_field_count<SimulationState>() == 18,
               "SimulationState changed: update the checkpoint codec and version");
-static_assert(aggregate_field_count<FluidState>() == 15,
+static_assert(aggregate_field_count<FluidState>() == 18,
               "FluidState changed: update the checkpoint codec and version");
 // DomainInventory's 11th to 13th fields are not saved: block_counters is scratch, and
 // capacity_quantum and porosity_capacity are set by the owner (FluidCoupling::restore).
@@ -304,6 +304,10 @@ void put(BinaryWriter& w, const FluidState& f) {
     w.list(f.forced_particles, [&](std::int32_t id) { w.i32(id); });
     w.list(f.forced_force, [&](Vec2 v) { w.vec2(v); });
     w.list(f.forced_moment, [&](double v) { w.f64(v); });
+    w.i64(f.flow_pending_steps);
+    w.f64(f.flow_pending_time);
+    for (const double rate : f.side_inflow_rate)
+        w.f64(rate);
 }
 FluidState get_fluid_state(BinaryReader& r) {
     FluidState f;
@@ -325,6 +329,10 @@ FluidState get_fluid_state(BinaryReader& r) {
     r.list(f.forced_particles, 4, "forced-particle count", [&] { return r.i32(); });
     r.list(f.forced_force, 16, "forced-particle force count", [&] { return r.vec2(); });
     r.list(f.forced_moment, 8, "forced-particle moment count", [&] { return r.f64(); });
+    f.flow_pending_steps = r.i64();
+    f.flow_pending_time = r.f64();
+    for (double& rate : f.side_inflow_rate)
+        rate = r.f64();
     return f;
 }
 

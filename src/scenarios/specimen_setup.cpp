@@ -28,6 +28,7 @@ FluidParameters fluid_parameters(const CaseConfig& config) {
     fluid.separation_limit = config.fluid.separation_limit_fraction * config.packing.radius_min;
     fluid.boundaries = config.fluid.boundaries;
     fluid.solver = config.fluid.solver;
+    fluid.flow_interval_steps = config.fluid.flow_interval_steps;
     fluid.parallel_min_items = config.numerics.parallel_min_items;
     return fluid;
 }

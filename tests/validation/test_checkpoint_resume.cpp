@@ -299,7 +299,7 @@ TEST(CheckpointRefusal, OtherFormatVersionIsRefused) {
     other[8] = 1;
     write(run.out / checkpoint_file_name, other);
     expect_refused(run.resume(), run.out / checkpoint_file_name,
-                   "format version 1, but this hfdem reads version 4: it was written by an older "
+                   "format version 1, but this hfdem reads version 5: it was written by an older "
                    "hfdem, whose state this one cannot resume");
 }
 

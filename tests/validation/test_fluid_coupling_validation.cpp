@@ -433,6 +433,83 @@ TEST(FluidCouplingValidation, PermeameterSteadyProfileIsLinear) {
     EXPECT_LT(fluid.balance_report().relative_error, 1e-12);
 }
 
+// Multi-rate flow (docs/fluid-coupling.md, "Multi-rate flow") against the flow every
+// step, fully coupled, in the two flows with an answer: the sealed specimen's borehole
+// pumped at a constant rate (a rigid, leak-free cavity would rise by K_f Q t / V_p, 2 MPa
+// over the run) and the permeameter's pressure diffusing in from its inlet (towards the
+// linear Darcy profile). With the flow every 8 steps the pressures are those of every
+// step to within the lag of the interval: the borehole's by far less than R (k - 1) dt
+// of the pumping, the permeameter's domains by a small part of the drop; the balance
+// closes to round-off in both.
+TEST(FluidCouplingValidation, FlowEveryEighthStepMatchesTheFlowEveryStep) {
+    const test::SingleThread one_thread;
+    const auto start = std::chrono::steady_clock::now();
+    constexpr int steps = 400;
+    constexpr std::int64_t k = 8;
+    const CaseConfig config = specimen_case(30e-3, 30e-3, 6e-3);
+    const auto sealed_run = [&](std::int64_t interval) {
+        Specimen specimen = build_specimen(config, {false, false, false, false});
+        Simulation& sim = *specimen.simulation;
+        FluidParameters params = sides(fluid_parameters(config), sealed, sealed, sealed, sealed);
+        params.flow_interval_steps = interval;
+        sim.enable_fluid(params, borehole_ring_particles(specimen.packing), 30e-3, 30e-3);
+        FluidCoupling& fluid = sim.fluid();
+        const double cavity = fluid.inventory().pore_volume(at(fluid.borehole_domain()));
+        const double duration = steps * sim.time_step();
+        fluid.set_injection_rate(2e6 * cavity / (fluid.parameters().fluid.bulk_modulus * duration));
+        std::vector<double> pressure; // after the flow steps at 25, 50, 75 and 100 %
+        for (int n = 1; n <= steps; ++n) {
+            sim.step();
+            if (n % (steps / 4) == 0)
+                pressure.push_back(fluid.borehole_pressure());
+        }
+        EXPECT_LT(fluid.balance_report().relative_error, 1e-10) << "k " << interval;
+        EXPECT_EQ(fluid.statistics().flow_steps, interval == 1 ? steps : steps / interval)
+            << "no topology change, no saturation by compression";
+        return std::pair{pressure, sim.time_step()};
+    };
+    const auto [every, dt] = sealed_run(1);
+    const auto [eighth, dt8] = sealed_run(k);
+    // The pumping rate in pressure: 2 MPa over the run.
+    const double rate = 2e6 / (steps * dt);
+    double borehole_difference = 0.0;
+    for (std::size_t q = 0; q < every.size(); ++q)
+        borehole_difference = std::max(borehole_difference, std::abs(eighth[q] - every[q]));
+
+    const auto permeameter_run = [&](std::int64_t interval) {
+        Permeameter m(20e-3, 10e-3, FluidScheme::implicit_euler);
+        FluidParameters params = m.sim().fluid().parameters();
+        params.flow_interval_steps = interval;
+        SimulationState state = m.sim().state();
+        m.sim().restore(state, &params);
+        m.sim().run(steps);
+        EXPECT_LT(m.sim().fluid().balance_report().relative_error, 1e-10) << "k " << interval;
+        return m.sim().fluid().inventory().pressure;
+    };
+    const std::vector<double> p1 = permeameter_run(1), p8 = permeameter_run(k);
+    ASSERT_EQ(p1.size(), p8.size());
+    double largest = 0.0, domain_difference = 0.0;
+    for (std::size_t d = 0; d < p1.size(); ++d) {
+        largest = std::max(largest, p1[d]);
+        domain_difference = std::max(domain_difference, std::abs(p8[d] - p1[d]));
+    }
+    const double drop = 0.2e6 - 0.1e6;
+    std::printf("{\"test\": \"multirate_vs_every_step\", \"k\": %lld, \"dt\": %.4g, "
+                "\"p_hole\": [%.6g, %.6g, %.6g, %.6g], \"p_hole_k\": [%.6g, %.6g, %.6g, %.6g], "
+                "\"hole_difference_pa\": %.4g, \"lag_bound_pa\": %.4g, "
+                "\"permeameter_largest_pa\": %.6g, \"permeameter_difference_over_drop\": "
+                "%.3g, \"seconds\": %.3f}\n",
+                static_cast<long long>(k), dt, every[0], every[1], every[2], every[3], eighth[0],
+                eighth[1], eighth[2], eighth[3], borehole_difference,
+                rate * static_cast<double>(k - 1) * dt, largest, domain_difference / drop,
+                seconds_since(start));
+    EXPECT_EQ(dt, dt8);
+    EXPECT_GT(every.back(), 1e6); // pumped up, as SealedSpecimenWithInjection...
+    EXPECT_LT(borehole_difference, rate * static_cast<double>(k - 1) * dt);
+    EXPECT_GT(largest, 0.1e6); // the inlet's pressure has come in
+    EXPECT_LT(domain_difference, 1e-2 * drop);
+}
+
 // The coupled step gives the same bits on 1 and 2 threads: every fluid loop is per
 // record, per channel or per particle with a fixed order of sums (the serial-loop
 // threshold set to 1, so that even this small system really is split).
