@@ -438,9 +438,9 @@ TEST(FluidCouplingValidation, PermeameterSteadyProfileIsLinear) {
 // pumped at a constant rate (a rigid, leak-free cavity would rise by K_f Q t / V_p, 2 MPa
 // over the run) and the permeameter's pressure diffusing in from its inlet (towards the
 // linear Darcy profile). With the flow every 8 steps the pressures are those of every
-// step to within the lag of the interval: the borehole's by far less than R (k - 1) dt
-// of the pumping, the permeameter's domains by a small part of the drop; the balance
-// closes to round-off in both.
+// step to within the lag of the interval: the borehole's, compared after flow steps, by
+// far less than R (k - 1) dt of the pumping, the permeameter's domains by a small part of
+// the drop; the balance closes to round-off in both.
 TEST(FluidCouplingValidation, FlowEveryEighthStepMatchesTheFlowEveryStep) {
     const test::SingleThread one_thread;
     const auto start = std::chrono::steady_clock::now();
@@ -457,10 +457,10 @@ TEST(FluidCouplingValidation, FlowEveryEighthStepMatchesTheFlowEveryStep) {
         const double cavity = fluid.inventory().pore_volume(at(fluid.borehole_domain()));
         const double duration = steps * sim.time_step();
         fluid.set_injection_rate(2e6 * cavity / (fluid.parameters().fluid.bulk_modulus * duration));
-        std::vector<double> pressure; // after the flow steps at 25, 50, 75 and 100 %
+        std::vector<double> pressure; // every 80 steps: after a flow step at either k
         for (int n = 1; n <= steps; ++n) {
             sim.step();
-            if (n % (steps / 4) == 0)
+            if (n % 80 == 0)
                 pressure.push_back(fluid.borehole_pressure());
         }
         EXPECT_LT(fluid.balance_report().relative_error, 1e-10) << "k " << interval;
@@ -495,18 +495,21 @@ TEST(FluidCouplingValidation, FlowEveryEighthStepMatchesTheFlowEveryStep) {
     }
     const double drop = 0.2e6 - 0.1e6;
     std::printf("{\"test\": \"multirate_vs_every_step\", \"k\": %lld, \"dt\": %.4g, "
-                "\"p_hole\": [%.6g, %.6g, %.6g, %.6g], \"p_hole_k\": [%.6g, %.6g, %.6g, %.6g], "
-                "\"hole_difference_pa\": %.4g, \"lag_bound_pa\": %.4g, "
+                "\"p_hole\": [%.7g, %.7g, %.7g, %.7g, %.7g], \"p_hole_k\": [%.7g, %.7g, %.7g, "
+                "%.7g, %.7g], \"hole_difference_pa\": %.4g, \"lag_bound_pa\": %.4g, "
                 "\"permeameter_largest_pa\": %.6g, \"permeameter_difference_over_drop\": "
                 "%.3g, \"seconds\": %.3f}\n",
-                static_cast<long long>(k), dt, every[0], every[1], every[2], every[3], eighth[0],
-                eighth[1], eighth[2], eighth[3], borehole_difference,
+                static_cast<long long>(k), dt, every[0], every[1], every[2], every[3], every[4],
+                eighth[0], eighth[1], eighth[2], eighth[3], eighth[4], borehole_difference,
                 rate * static_cast<double>(k - 1) * dt, largest, domain_difference / drop,
                 seconds_since(start));
     EXPECT_EQ(dt, dt8);
     EXPECT_GT(every.back(), 1e6); // pumped up, as SealedSpecimenWithInjection...
-    EXPECT_LT(borehole_difference, rate * static_cast<double>(k - 1) * dt);
-    EXPECT_GT(largest, 0.1e6); // the inlet's pressure has come in
+    // Measured 500 Pa of 1.35 MPa (k = 8, 30 x 30 mm), against a lag bound of 35 kPa.
+    EXPECT_LT(borehole_difference, 0.1 * rate * static_cast<double>(k - 1) * dt);
+    // The domains start at 0 Pa: the front from the inlet has come in (measured 21 kPa in
+    // the domain next to it after 400 steps), the multi-rate one within 0.2 % of the drop.
+    EXPECT_GT(largest, 0.1 * drop);
     EXPECT_LT(domain_difference, 1e-2 * drop);
 }
 
