@@ -505,7 +505,7 @@ TEST(FluidCouplingValidation, FlowEveryEighthStepMatchesTheFlowEveryStep) {
                 seconds_since(start));
     EXPECT_EQ(dt, dt8);
     EXPECT_GT(every.back(), 1e6); // pumped up, as SealedSpecimenWithInjection...
-    // Measured 500 Pa of 1.35 MPa (k = 8, 30 x 30 mm), against a lag bound of 35 kPa.
+    // Measured 740 Pa of 1.35 MPa (k = 8, 30 x 30 mm), against a lag bound of 35 kPa.
     EXPECT_LT(borehole_difference, 0.1 * rate * static_cast<double>(k - 1) * dt);
     // The domains start at 0 Pa: the front from the inlet has come in (measured 21 kPa in
     // the domain next to it after 400 steps), the multi-rate one within 0.2 % of the drop.
