@@ -95,6 +95,7 @@ void FluidCoupling::start(const FluidParameters& parameters, const Particles& pa
     fluid_moment_.assign(particles.size(), 0.0);
     particle_forced_.assign(particles.size(), 0);
     forced_particles_.clear();
+    forced_particles_.reserve(particles.size()); // no allocation as the forced set grows
     contact_list_revision_ = unknown_revision;
     flow_pending_steps_ = 0;
     flow_pending_time_ = 0.0;
@@ -690,6 +691,7 @@ void FluidCoupling::restore(const FluidParameters& parameters, const FluidState&
     fluid_moment_.assign(particles.size(), 0.0);
     particle_forced_.assign(particles.size(), 0);
     forced_particles_ = state.forced_particles;
+    forced_particles_.reserve(particles.size()); // a copy holds only the saved ones
     for (std::size_t k = 0; k < forced_particles_.size(); ++k) {
         const std::size_t p = at(forced_particles_[k]);
         fluid_force_[p] = state.forced_force[k];

@@ -107,4 +107,24 @@ TEST(AllocationFreeStep, ConfinedAndInjectedStepsAllocateNothing) {
     EXPECT_GT(sim.fluid().borehole_pressure(), 1e6);
     EXPECT_EQ(sim.cracks().size(), cracks_before) << "cracks belong to another test";
     EXPECT_EQ(coupled, 0);
+
+    // The same with the flow every 4 steps (multi-rate fluid, docs/fluid-coupling.md), the
+    // pumping stopped (the borehole's pressure goes on leaking into the rock), so that no
+    // crack forms: the steps between flow steps allocate nothing either.
+    FluidParameters multirate = fluid_parameters(config);
+    multirate.flow_interval_steps = 4;
+    sim.restore(sim.state(), &multirate);
+    sim.fluid().set_injection_rate(0.0);
+    sim.run(200);
+    const std::int64_t flows_before = sim.fluid().statistics().flow_steps;
+    const long coupled_multirate = allocations_in(sim, 4000);
+    const std::int64_t flows = sim.fluid().statistics().flow_steps - flows_before;
+    std::printf("[measured] allocations: %ld in 4000 steps with the flow every 4 steps (%lld "
+                "flow steps, borehole at %.2f MPa)\n",
+                coupled_multirate, static_cast<long long>(flows),
+                sim.fluid().borehole_pressure() / 1e6);
+    EXPECT_EQ(sim.cracks().size(), cracks_before) << "cracks belong to another test";
+    EXPECT_GE(flows, 1000);
+    EXPECT_LT(flows, 4000);
+    EXPECT_EQ(coupled_multirate, 0);
 }
