@@ -179,6 +179,23 @@ hfdem::RunOptions calibration_run_options(const hfdem::CaseConfig& config,
     return options;
 }
 
+// DIR/calibration.json, atomically, with the case file it calibrated.
+void write_calibration_json(const std::string& out_dir, nlohmann::ordered_json summary,
+                            const std::string& case_file, bool quiet) {
+    summary["case_file"] = case_file;
+    hfdem::write_file_atomically(std::filesystem::path(out_dir) / "calibration.json",
+                                 summary.dump(2) + "\n");
+    if (!quiet)
+        std::cerr << "wrote " << out_dir << "/calibration.json\n";
+}
+
+// The exit of a calibration that a stop signal ended after `completed` runs.
+int stopped_calibration(const char* kind, int stop_signal, std::size_t completed) {
+    std::cerr << fmt::format("hfdem: calibrate {}: {} after {} completed runs\n", kind,
+                             hfdem::stop_signal_name(stop_signal), completed);
+    return 128 + stop_signal;
+}
+
 int command_calibrate_permeability(const std::string& case_file, const std::string& out_dir,
                                    const hfdem::PermeabilityCalibrationOptions& calibration,
                                    int threads, bool quiet, bool overwrite, bool ascii_vtk) {
@@ -201,19 +218,11 @@ int command_calibrate_permeability(const std::string& case_file, const std::stri
     if (!out_dir.empty()) {
         result.last_run.summary["case_file"] = case_file;
         hfdem::write_scenario_result(out_dir, result.last_run);
-        nlohmann::ordered_json summary = hfdem::calibration_summary(result, calibration);
-        summary["case_file"] = case_file;
-        hfdem::write_file_atomically(std::filesystem::path(out_dir) / "calibration.json",
-                                     summary.dump(2) + "\n");
-        if (!quiet)
-            std::cerr << "wrote " << out_dir << "/calibration.json\n";
+        write_calibration_json(out_dir, hfdem::calibration_summary(result, calibration), case_file,
+                               quiet);
     }
-    if (result.stop_signal != 0) {
-        std::cerr << fmt::format("hfdem: calibrate permeability: {} after {} completed runs\n",
-                                 hfdem::stop_signal_name(result.stop_signal),
-                                 result.iterations.size());
-        return 128 + result.stop_signal;
-    }
+    if (result.stop_signal != 0)
+        return stopped_calibration("permeability", result.stop_signal, result.iterations.size());
     const hfdem::CalibrationIteration& last = result.iterations.back();
     if (!result.converged) {
         std::cerr << fmt::format(
@@ -255,19 +264,12 @@ int command_calibrate_mechanics(const std::string& case_file, const std::string&
     const hfdem::MechanicsCalibration result =
         hfdem::calibrate_mechanics(config, calibration, options, progress);
     if (!out_dir.empty()) {
-        nlohmann::ordered_json summary =
-            hfdem::mechanics_calibration_summary(config, result, calibration);
-        summary["case_file"] = case_file;
-        hfdem::write_file_atomically(std::filesystem::path(out_dir) / "calibration.json",
-                                     summary.dump(2) + "\n");
-        if (!quiet)
-            std::cerr << "wrote " << out_dir << "/calibration.json\n";
+        write_calibration_json(out_dir,
+                               hfdem::mechanics_calibration_summary(config, result, calibration),
+                               case_file, quiet);
     }
-    if (result.stop_signal != 0) {
-        std::cerr << fmt::format("hfdem: calibrate mechanics: {} after {} completed runs\n",
-                                 hfdem::stop_signal_name(result.stop_signal), result.runs.size());
-        return 128 + result.stop_signal;
-    }
+    if (result.stop_signal != 0)
+        return stopped_calibration("mechanics", result.stop_signal, result.runs.size());
     std::cout << hfdem::fitted_rock_table(config, result);
     if (!result.error.empty()) {
         std::cerr << fmt::format("hfdem: calibrate mechanics: {}: a run failed after {} "
