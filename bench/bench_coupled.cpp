@@ -38,7 +38,8 @@
 // multi-rate flow, docs/fluid-coupling.md); with several k the runs of each thread count
 // alternate between them (the set-up, with k = 1, is shared), so that they are compared
 // back to back.
-// Usage: bench_coupled [steps] [repeats] [models] [dashpot scheme] [flow intervals]
+// Usage: bench_coupled [steps] [repeats] [models] [dashpots, e.g. pairwise_implicit/forward]
+// [flow intervals]
 //   (models: "BA" (default), "B" or "A"; scheme: pairwise_implicit (the default),
 //   semi_implicit or lagged; flow intervals: k values separated by commas, e.g. "1,4";
 //   default 1)
@@ -99,7 +100,7 @@ struct Model {
     double crack_opening = 0.0;
 };
 
-DashpotScheme dashpot_scheme = DampingParameters{}.scheme; // from the command line
+DampingParameters dashpots; // from the command line
 
 CaseConfig model_config(const Model& m) {
     CaseConfig config;
@@ -116,7 +117,7 @@ CaseConfig model_config(const Model& m) {
     config.fluid.channel.zero_load_aperture = m.zero_load_aperture;
     config.fluid.fluid.viscosity = 1e-4;
     config.fluid.fluid.bulk_modulus = 2e9; // the sides stay drained at 0 Pa (the default)
-    config.damping.scheme = dashpot_scheme;
+    config.damping = dashpots;
     return config;
 }
 
@@ -479,7 +480,7 @@ int main(int argc, char** argv) {
     const Model b{"B", 1.0e-3, 84e9, 0.7, 21e6, 249e6, 5.775e-7, 80e-6};
     const Model a{"A", 2.5e-3, 66e9, 0.55, 15.8e6, 157.5e6, 7.028e-7, 150e-6};
     const std::string models = argc > 3 ? argv[3] : "BA";
-    dashpot_scheme = bench::dashpot_scheme_argument(argc > 4 ? argv[4] : nullptr);
+    dashpots = bench::damping_argument(argc > 4 ? argv[4] : nullptr);
     const std::vector<std::int64_t> ks = flow_intervals_argument(argc > 5 ? argv[5] : nullptr);
     for (const char name : models)
         run_model(name == 'A' ? a : b, steps, repeats, ks);

@@ -7,7 +7,8 @@
 // stage of the step (Simulation::step):
 //   {"benchmark": "stage-bonds-B", "particles": N, "threads": T, "steps": S,
 //    "particle_steps_per_s": N S / stage seconds, "fraction_of_step": F}
-// Usage: bench_mechanics [steps] [repeats] [dashpot scheme, e.g. semi_implicit]
+// Usage: bench_mechanics [steps] [repeats] [dashpots, e.g. semi_implicit or
+// pairwise_implicit/forward]
 #include "io/case_config.hpp"
 #include "model_b_specimen.hpp"
 #include "scenarios/specimen_setup.hpp"
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
     const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
 
     CaseConfig config = bench::model_b_specimen();
-    config.damping.scheme = bench::dashpot_scheme_argument(argc > 3 ? argv[3] : nullptr);
+    config.damping = bench::damping_argument(argc > 3 ? argv[3] : nullptr);
     const char* scheme_name = argc > 3 ? argv[3] : "default";
 
     for (int threads : {1, 2}) {

@@ -26,16 +26,33 @@ inline CaseConfig model_b_specimen() {
     return config;
 }
 
-// The dashpot scheme a benchmark's command line names (the names of [damping] scheme);
-// the default scheme when `name` is null.
-inline DashpotScheme dashpot_scheme_argument(const char* name) {
+// The dashpots a benchmark's command line names: a [damping] scheme, optionally with a
+// pairwise_implicit sweep after a slash ("pairwise_implicit/forward"); the defaults when
+// `name` is null.
+inline DampingParameters damping_argument(const char* name) {
+    DampingParameters damping;
     if (name == nullptr)
-        return DampingParameters{}.scheme;
+        return damping;
+    const std::string_view text(name);
+    const std::string_view scheme_name = text.substr(0, text.find('/'));
+    const std::string_view sweep_name =
+        text.find('/') == std::string_view::npos ? "" : text.substr(text.find('/') + 1);
+    bool known_scheme = false, known_sweep = sweep_name.empty();
     for (const auto& [known, scheme] : dashpot_scheme_names)
-        if (std::string_view(known) == name)
-            return scheme;
-    throw std::invalid_argument(std::string("unknown dashpot scheme '") + name +
-                                "': expected semi_implicit, lagged or pairwise_implicit");
+        if (std::string_view(known) == scheme_name) {
+            damping.scheme = scheme;
+            known_scheme = true;
+        }
+    for (const auto& [known, sweep] : dashpot_sweep_names)
+        if (std::string_view(known) == sweep_name) {
+            damping.sweep = sweep;
+            known_sweep = true;
+        }
+    if (!known_scheme || !known_sweep)
+        throw std::invalid_argument(std::string("unknown dashpots '") + name +
+                                    "': expected semi_implicit, lagged or pairwise_implicit, "
+                                    "the last optionally /symmetric or /forward");
+    return damping;
 }
 
 } // namespace hfdem::bench

@@ -712,6 +712,14 @@ CaseSchema make_schema() {
         "and its small step); pairwise_implicit applies each pair's dashpots by "
         "backward Euler after the springs (no dashpot limits the step).",
         [](auto& c) -> auto& { return c.damping.scheme; }));
+    k.push_back(choice<DashpotSweep>(
+        "damping.sweep", {dashpot_sweep_names.begin(), dashpot_sweep_names.end()}, optional_key(),
+        "Order of the pairwise_implicit scheme's dashpot sweep: symmetric sweeps the "
+        "pairs forward and then in reverse, each pass taking the square root of a pair's "
+        "backward-Euler factor (stable up to the springs' limit); forward sweeps them "
+        "once (half the work, but it can be unstable below that limit near free edges; "
+        "docs/damping-and-time-step.md).",
+        [](auto& c) -> auto& { return c.damping.sweep; }));
 
     // [loading]
     k.push_back(real(

@@ -4,6 +4,7 @@
 #include "mechanics/pair_force.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -42,24 +43,46 @@ struct ParticleGains {
     double rotation;
 };
 
+// How much of one pair's relative velocity a pass removes. Backward Euler over dt on the
+// pair alone, u' = -C a u: u+ = u / (1 + C a), the dashpot force F = -C u+ =
+// -[C / (1 + C a)] u (a the pair's inverse effective mass times dt). Each of the
+// symmetric sweep's two passes takes the square root of that factor, u+ = u / s with
+// s = sqrt(1 + C a), F = -[C / (s (1 + s))] u, so that the two passes over a pair alone
+// are the same backward Euler step (docs/damping-and-time-step.md).
+enum class DashpotPass { whole_step, half_of_symmetric };
+
+template <DashpotPass Pass> inline double dashpot_response(double damping, double a) {
+    if constexpr (Pass == DashpotPass::whole_step) {
+        return damping / (1.0 + damping * a);
+    } else {
+        const double s = std::sqrt(1.0 + damping * a);
+        return damping / (s * (1.0 + s));
+    }
+}
+
 // Applies one pair's dashpots by backward Euler on the pair alone (equal and opposite
 // impulses at the contact point, so linear and angular momentum are exact). The
 // relative normal velocity u_n = (v_j - v_i) . n and the shear one
 // u_s = (v_j - v_i) . s - (l_i w_i + l_j w_j) each obey u' = -C a u within the pair, with
-// a the pair's inverse effective mass; backward Euler gives u+ = u / (1 + dt C a) and the
-// dashpot force F = -C u+, which only reduces |u|: the sweep is stable at any dt.
-// Updates the velocities and returns the dashpot forces applied.
-inline PairForce apply_pair_dashpots(const DashpotLink& link, ParticleGains gi, ParticleGains gj,
-                                     Vec2& vi, Vec2& vj, double& wi, double& wj) {
+// a the pair's inverse effective mass; each pass scales them by a factor in (0, 1]
+// (dashpot_response), which only reduces |u|: the sweep is stable at any dt. The normal
+// dashpot force is bounded below by `floor`; a half pass lowers it by the force it
+// applied, so that the two passes together keep the bound. Updates the velocities and
+// returns the dashpot forces applied (impulse / dt).
+template <DashpotPass Pass = DashpotPass::whole_step>
+inline PairForce apply_pair_dashpots(const DashpotLink& link, double& floor, ParticleGains gi,
+                                     ParticleGains gj, Vec2& vi, Vec2& vj, double& wi, double& wj) {
     const Vec2 n = link.normal, s = perp(n);
     double fn = 0.0, fs = 0.0;
     if (link.normal_damping > 0.0) {
-        // The response C / (1 + dt C a) first: it does not wait for the velocities, so
-        // its division overlaps their loads (u / (1 + ...) put it on the critical path).
-        const double a = gi.translation + gj.translation;
-        const double response = link.normal_damping / (1.0 + link.normal_damping * a);
+        // The response first: it does not wait for the velocities, so its division
+        // overlaps their loads (u / (1 + ...) put it on the critical path).
+        const double response =
+            dashpot_response<Pass>(link.normal_damping, gi.translation + gj.translation);
         fn = -response * dot(vj - vi, n);
-        fn = fn > link.normal_force_floor ? fn : link.normal_force_floor;
+        fn = fn > floor ? fn : floor;
+        if constexpr (Pass == DashpotPass::half_of_symmetric)
+            floor -= fn;
         vj += (fn * gj.translation) * n;
         vi -= (fn * gi.translation) * n;
     }
@@ -67,7 +90,7 @@ inline PairForce apply_pair_dashpots(const DashpotLink& link, ParticleGains gi, 
         const double li = link.lever_i, lj = link.lever_j;
         const double a =
             gi.translation + gj.translation + li * li * gi.rotation + lj * lj * gj.rotation;
-        const double response = link.shear_damping / (1.0 + link.shear_damping * a);
+        const double response = dashpot_response<Pass>(link.shear_damping, a);
         fs = response * (dot(vj - vi, s) - (li * wi + lj * wj));
         vj -= (fs * gj.translation) * s;
         vi += (fs * gi.translation) * s;
@@ -77,27 +100,42 @@ inline PairForce apply_pair_dashpots(const DashpotLink& link, ParticleGains gi, 
     return dashpot_pair_force(n, fn, fs, link.lever_i, link.lever_j);
 }
 
+// The whole-step pass with the link's own floor.
+inline PairForce apply_pair_dashpots(const DashpotLink& link, ParticleGains gi, ParticleGains gj,
+                                     Vec2& vi, Vec2& vj, double& wi, double& wj) {
+    double floor = link.normal_force_floor;
+    return apply_pair_dashpots<DashpotPass::whole_step>(link, floor, gi, gj, vi, vj, wi, wj);
+}
+
 // The same against a rigid wall moving at `wall_velocity` (the wall plays i, infinitely
 // heavy; the particle plays j, lever_j).
-inline PairForce apply_wall_dashpots(const DashpotLink& link, ParticleGains g, Vec2 wall_velocity,
-                                     Vec2& v, double& w) {
+template <DashpotPass Pass = DashpotPass::whole_step>
+inline PairForce apply_wall_dashpots(const DashpotLink& link, double& floor, ParticleGains g,
+                                     Vec2 wall_velocity, Vec2& v, double& w) {
     const Vec2 n = link.normal, s = perp(n);
     double fn = 0.0, fs = 0.0;
     if (link.normal_damping > 0.0) {
-        fn = -link.normal_damping / (1.0 + link.normal_damping * g.translation) *
-             dot(v - wall_velocity, n);
-        fn = fn > link.normal_force_floor ? fn : link.normal_force_floor;
+        fn =
+            -dashpot_response<Pass>(link.normal_damping, g.translation) * dot(v - wall_velocity, n);
+        fn = fn > floor ? fn : floor;
+        if constexpr (Pass == DashpotPass::half_of_symmetric)
+            floor -= fn;
         v += (fn * g.translation) * n;
     }
     if (link.shear_damping > 0.0) {
         const double l = link.lever_j;
-        fs = link.shear_damping /
-             (1.0 + link.shear_damping * (g.translation + l * l * g.rotation)) *
+        fs = dashpot_response<Pass>(link.shear_damping, g.translation + l * l * g.rotation) *
              (dot(v - wall_velocity, s) - l * w);
         v -= (fs * g.translation) * s;
         w += l * fs * g.rotation;
     }
     return dashpot_pair_force(n, fn, fs, 0.0, link.lever_j);
+}
+
+inline PairForce apply_wall_dashpots(const DashpotLink& link, ParticleGains g, Vec2 wall_velocity,
+                                     Vec2& v, double& w) {
+    double floor = link.normal_force_floor;
+    return apply_wall_dashpots<DashpotPass::whole_step>(link, floor, g, wall_velocity, v, w);
 }
 
 // An order of the pairs (i, j) in which the sweep can run in parallel and still give the

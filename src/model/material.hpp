@@ -46,10 +46,29 @@ inline constexpr std::array<std::pair<const char*, DashpotScheme>, 3> dashpot_sc
     {"pairwise_implicit", DashpotScheme::pairwise_implicit},
 }};
 
+// The order in which the pairwise-implicit scheme applies the pairs' dashpots
+// (docs/damping-and-time-step.md, "The sweep's order and the step").
+enum class DashpotSweep {
+    // Every pair over dt/2 in the sweep's order, then every pair over dt/2 in the reverse
+    // order: the sweep's map is then symmetric in the mass inner product, and the step is
+    // stable up to the springs' own limit.
+    symmetric,
+    // Every pair once over dt, in the sweep's order (the scheme as first built): cheaper by
+    // half a sweep, but its non-symmetric map can be unstable below the springs' limit
+    // (near free edges at beta = 1, from about 0.75 of it).
+    forward,
+};
+
+inline constexpr std::array<std::pair<const char*, DashpotSweep>, 2> dashpot_sweep_names = {{
+    {"symmetric", DashpotSweep::symmetric},
+    {"forward", DashpotSweep::forward},
+}};
+
 // Viscous dashpots (E13).
 struct DampingParameters {
     double beta = 1.0; // multiplies 2 sqrt(m_ij k_n)
     DashpotScheme scheme = DashpotScheme::pairwise_implicit;
+    DashpotSweep sweep = DashpotSweep::symmetric; // pairwise_implicit only
 };
 
 } // namespace hfdem

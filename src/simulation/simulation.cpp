@@ -470,6 +470,10 @@ void Simulation::integrate_with_dashpot_sweep() {
     // colour share no particle, so the threads never touch the same particle and the
     // result does not depend on their number; then the touching contacts and the wall
     // contacts in list order); the positions move with the result, v(n+1/2).
+    // The symmetric sweep runs that order and then its exact reverse, each pass taking the
+    // square root of the pair's backward-Euler factor: each pair's update is self-adjoint
+    // in the mass inner product, so the palindrome is too, and the step is stable up to
+    // the springs' own limit (a single pass is not).
     const auto n = static_cast<std::int64_t>(particles_.size());
     Vec2* __restrict velocity = particles_.velocity.data();
     double* __restrict spin = particles_.spin.data();
@@ -480,7 +484,7 @@ void Simulation::integrate_with_dashpot_sweep() {
     const double* __restrict gain_t = translation_gain_.data();
     const double* __restrict gain_r = rotation_gain_.data();
     const Vec2* __restrict reference = position_at_rebuild_.data();
-    const DashpotLink* __restrict bond_links = bond_dashpots_.data();
+    DashpotLink* __restrict bond_links = bond_dashpots_.data();
     PairForce* __restrict bond_forces = bond_forces_.data();
     const SweepOrder& sweep = bond_sweep_order_;
     const std::int32_t* __restrict blocks = sweep.blocks.data();
@@ -488,17 +492,76 @@ void Simulation::integrate_with_dashpot_sweep() {
     const std::size_t colours = sweep.colour_count();
     const double dt = dt_;
     const double limit = 0.25 * parameters_.neighbour_skin * parameters_.neighbour_skin;
-    const auto apply_pair = [&](std::int32_t a, std::int32_t b, const DashpotLink& link,
-                                PairForce& out) {
+    const bool symmetric = parameters_.damping.sweep == DashpotSweep::symmetric;
+    // One pass over a pair: over the whole step, or one of the symmetric sweep's two
+    // halves (each pass adds its forces, impulse / dt, to the step's dashpot forces; a
+    // half pass spends part of the link's no-tension floor, which the force loop rewrites
+    // every step).
+    const auto apply_pair = [&](std::int32_t a, std::int32_t b, DashpotLink& link, PairForce& out) {
         if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
             return;
         const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
+        const ParticleGains gi{gain_t[i], gain_r[i]}, gj{gain_t[j], gain_r[j]};
         const PairForce f =
-            apply_pair_dashpots(link, {gain_t[i], gain_r[i]}, {gain_t[j], gain_r[j]}, velocity[i],
-                                velocity[j], spin[i], spin[j]);
+            symmetric
+                ? apply_pair_dashpots<DashpotPass::half_of_symmetric>(link, link.normal_force_floor,
+                                                                      gi, gj, velocity[i],
+                                                                      velocity[j], spin[i], spin[j])
+                : apply_pair_dashpots(link, gi, gj, velocity[i], velocity[j], spin[i], spin[j]);
         out.force_on_j += f.force_on_j;
         out.moment_i += f.moment_i;
         out.moment_j += f.moment_j;
+    };
+    const auto apply_wall = [&](std::size_t k) {
+        DashpotLink& link = wall_dashpots_[k];
+        if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
+            return;
+        const WallContact& c = wall_contacts_[k];
+        const auto p = static_cast<std::size_t>(c.particle);
+        Wall& wall = walls_[c.side];
+        const Vec2 normal = inward_normal(c.side);
+        const ParticleGains g{gain_t[p], gain_r[p]};
+        const Vec2 wall_velocity = wall.inward_velocity * normal;
+        const PairForce f =
+            symmetric ? apply_wall_dashpots<DashpotPass::half_of_symmetric>(
+                            link, link.normal_force_floor, g, wall_velocity, velocity[p], spin[p])
+                      : apply_wall_dashpots(link, g, wall_velocity, velocity[p], spin[p]);
+        wall_contact_forces_[k].force_on_j += f.force_on_j;
+        wall_contact_forces_[k].moment_j += f.moment_j;
+        wall.normal_force += dot(f.force_on_j, normal);
+        wall.shear_force += dot(f.force_on_j, perp(normal));
+    };
+    const auto sweep_block = [&](std::int32_t block, bool reverse) {
+        const std::int32_t begin = sweep.block_begin(block), end = sweep.block_end(block);
+        for (std::int32_t q = begin; q < end; ++q) {
+            const SweepOrder::Entry e = order[reverse ? end - 1 - (q - begin) : q];
+            apply_pair(e.i, e.j, bond_links[e.pair], bond_forces[e.pair]);
+        }
+    };
+    // The bonds' colours in parallel (any order of the blocks within a colour gives the
+    // same result), then the serial part: the left-over blocks, the contacts, the walls.
+    const auto sweep_colour = [&](std::size_t c, bool reverse) {
+        const std::int64_t begin = sweep.colour_offsets[c];
+        const std::int64_t end = sweep.colour_offsets[c + 1];
+#pragma omp for schedule(static)
+        for (std::int64_t q = begin; q < end; ++q)
+            sweep_block(blocks[q], reverse);
+    };
+    const auto sweep_serial_forward = [&] {
+        for (const std::int32_t block : sweep.serial)
+            sweep_block(block, false);
+        for (std::size_t k = 0; k < contacts_.size(); ++k)
+            apply_pair(contacts_[k].i, contacts_[k].j, contact_dashpots_[k], contact_forces_[k]);
+        for (std::size_t k = 0; k < wall_contacts_.size(); ++k)
+            apply_wall(k);
+    };
+    const auto sweep_serial_reverse = [&] {
+        for (std::size_t k = wall_contacts_.size(); k-- > 0;)
+            apply_wall(k);
+        for (std::size_t k = contacts_.size(); k-- > 0;)
+            apply_pair(contacts_[k].i, contacts_[k].j, contact_dashpots_[k], contact_forces_[k]);
+        for (std::size_t b = sweep.serial.size(); b-- > 0;)
+            sweep_block(sweep.serial[b], true);
     };
     double max_drift = 0.0;
 #pragma omp parallel if (n >= parameters_.parallel_min_items)
@@ -508,43 +571,17 @@ void Simulation::integrate_with_dashpot_sweep() {
             velocity[q] += gain_t[q] * force[q];
             spin[q] += gain_r[q] * moment[q];
         }
-        const auto sweep_block = [&](std::int32_t block) {
-            for (std::int32_t q = sweep.block_begin(block); q < sweep.block_end(block); ++q) {
-                const SweepOrder::Entry e = order[q];
-                apply_pair(e.i, e.j, bond_links[e.pair], bond_forces[e.pair]);
-            }
-        };
-        for (std::size_t c = 0; c < colours; ++c) {
-            const std::int64_t begin = sweep.colour_offsets[c];
-            const std::int64_t end = sweep.colour_offsets[c + 1];
-#pragma omp for schedule(static)
-            for (std::int64_t q = begin; q < end; ++q)
-                sweep_block(blocks[q]);
-        }
+        for (std::size_t c = 0; c < colours; ++c)
+            sweep_colour(c, false);
 #pragma omp single
         {
-            for (const std::int32_t block : sweep.serial)
-                sweep_block(block);
-            for (std::size_t k = 0; k < contacts_.size(); ++k)
-                apply_pair(contacts_[k].i, contacts_[k].j, contact_dashpots_[k],
-                           contact_forces_[k]);
-            for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
-                const DashpotLink& link = wall_dashpots_[k];
-                if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
-                    continue;
-                const WallContact& c = wall_contacts_[k];
-                const auto p = static_cast<std::size_t>(c.particle);
-                Wall& wall = walls_[c.side];
-                const Vec2 normal = inward_normal(c.side);
-                const PairForce f =
-                    apply_wall_dashpots(link, {gain_t[p], gain_r[p]}, wall.inward_velocity * normal,
-                                        velocity[p], spin[p]);
-                wall_contact_forces_[k].force_on_j += f.force_on_j;
-                wall_contact_forces_[k].moment_j += f.moment_j;
-                wall.normal_force += dot(f.force_on_j, normal);
-                wall.shear_force += dot(f.force_on_j, perp(normal));
-            }
+            sweep_serial_forward();
+            if (symmetric)
+                sweep_serial_reverse();
         }
+        if (symmetric)
+            for (std::size_t c = colours; c-- > 0;)
+                sweep_colour(c, true);
 #pragma omp for schedule(static) reduction(max : max_drift)
         for (std::int64_t q = 0; q < n; ++q) {
             position[q] += dt * velocity[q];

@@ -36,10 +36,12 @@ constexpr double density = 2620.0;
 constexpr double thickness = 1.0;
 constexpr double stability_tolerance = 1e-9; // spectral radius <= 1 + this
 
-MechanicsParameters parameters(double beta, DashpotScheme scheme) {
+MechanicsParameters parameters(double beta, DashpotScheme scheme,
+                               DashpotSweep sweep = DashpotSweep::symmetric) {
     MechanicsParameters p;
     p.damping.beta = beta;
     p.damping.scheme = scheme;
+    p.damping.sweep = sweep;
     p.rock.tensile_strength = 1e30; // perturbations must not break bonds
     p.rock.shear_strength = 1e30;
     return p;
@@ -107,12 +109,15 @@ struct Cluster {
 
 Cluster make_cluster(const std::vector<Disk>& disks, double beta, double skin = 0.25e-3,
                      DashpotScheme scheme = DashpotScheme::lagged,
-                     TimeStepEstimate step_estimate = TimeStepEstimate::row_sum) {
-    MechanicsParameters params = parameters(beta, scheme);
+                     TimeStepEstimate step_estimate = TimeStepEstimate::row_sum,
+                     DashpotSweep sweep = DashpotSweep::symmetric, double stiffness_ratio = 0.55,
+                     double bond_gap = 1e-9) {
+    MechanicsParameters params = parameters(beta, scheme, sweep);
     params.neighbour_skin = skin;
     params.step_estimate = step_estimate;
+    params.rock.stiffness_ratio = stiffness_ratio;
     Simulation sim(make_particles(disks, density, thickness), Walls{}, params);
-    sim.bond_touching_pairs(1e-9);
+    sim.bond_touching_pairs(bond_gap);
     sim.stable_time_step(); // builds the neighbour and contact lists once
     double r_min = 1e9;
     for (const auto& d : disks)
@@ -695,4 +700,67 @@ TEST(TimeStepSpectral, ClustersAreStableAtTheEstimate) {
     check_spectral_cluster("model A, small among large", model_a_small_among_large());
     check_spectral_cluster("model A, uniform 0.5-2.5 mm", model_a_uniform());
     check_spectral_cluster("model B, uniform 0.5-1.0 mm", model_b_uniform());
+}
+
+namespace {
+
+// The 19 disks within 6 mm of particle 448 of the model-A UCS specimen (100 x 200 mm,
+// seed 1) at its left edge, mid-height, where the forward sweep's vibration grew
+// (docs/validation.md, "A numerical instability"): positions and radii in mm from the
+// specimen's particles.csv; every pair closer than 1 um is one of its 33 bonds (the next
+// gap is 26 um).
+std::vector<Disk> model_a_free_edge() {
+    const double mm = 1e-3;
+    const double xyr[][3] = {
+        {2.06972683, 97.14954840, 2.07082689}, {2.35613790, 92.73354680, 2.35712779},
+        {4.05572285, 95.24766180, 0.67936753}, {5.96653128, 96.88105530, 1.83498705},
+        {0.50273255, 95.10682410, 0.50370075}, {4.22961296, 88.89739260, 1.91374861},
+        {6.12661737, 91.77454290, 1.53360198}, {5.33323451, 94.08868890, 0.91375163},
+        {2.00546974, 89.88063630, 0.51834838}, {7.67119390, 98.90077980, 0.80902510},
+        {6.70424015, 94.61113840, 0.55367802}, {9.35610418, 94.86393920, 2.11017691},
+        {8.44869030, 97.56286020, 0.73929809}, {6.64718682, 89.67870180, 0.62700496},
+        {8.11223059, 90.30123880, 0.93915746}, {8.48870289, 92.04235210, 0.84338291},
+        {7.05384617, 93.60092850, 0.51596160}, {9.80869337, 98.06179360, 0.70969779},
+        {10.68451470, 91.62560970, 1.39138760}};
+    std::vector<Disk> disks;
+    for (const auto& d : xyr)
+        disks.push_back({{d[0] * mm, d[1] * mm}, d[2] * mm});
+    return disks;
+}
+
+} // namespace
+
+// Each pair's backward-Euler update is self-adjoint in the mass inner product, but a
+// sweep of them in one order is not, and the springs' explicit step composed with it can
+// grow below the springs' own limit. The symmetric sweep (the order over dt/2, then its
+// reverse over dt/2) is self-adjoint, a contraction, positive definite: the step is then
+// leapfrog with a symmetric implicit damping, stable up to the springs' limit whatever
+// beta. On the edge cluster the forward sweep grows from 0.7 of that limit (the
+// instability of the UCS test); the symmetric one holds up to it.
+TEST(TimeStepPairwiseImplicit, SymmetricSweepIsStableUpToTheSpringsLimit) {
+    const SingleThread serial;
+    const auto cluster = [](double beta, DashpotSweep sweep) {
+        return make_cluster(model_a_free_edge(), beta, 0.25e-3, DashpotScheme::pairwise_implicit,
+                            TimeStepEstimate::row_sum, sweep, 1.0, 1e-6);
+    };
+    const Cluster undamped = cluster(0.0, DashpotSweep::symmetric);
+    EXPECT_EQ(undamped.rest.bonds().size(), 33u);
+    Simulation probe = undamped.rest;
+    const double estimate = probe.stable_time_step();
+    const double limit = critical_step(undamped, estimate);
+    for (double beta : {1.0, 5.0}) {
+        const Cluster symmetric = cluster(beta, DashpotSweep::symmetric);
+        const Cluster forward = cluster(beta, DashpotSweep::forward);
+        const double critical_forward = critical_step(forward, estimate);
+        const Spectrum near_limit = spectrum(symmetric, 0.99 * limit);
+        std::printf("[measured] free-edge cluster, beta = %.0f: springs' limit %.4e s (row-sum "
+                    "estimate %.4e s); forward sweep critical %.4e s = %.3f of the limit; "
+                    "symmetric sweep's spectral radius at 0.99 of the limit %.15f\n",
+                    beta, limit, estimate, critical_forward, critical_forward / limit,
+                    near_limit.radius);
+        EXPECT_LE(near_limit.radius, 1.0 + stability_tolerance);
+        EXPECT_LT(near_limit.invariance, 1e-9);
+        EXPECT_LE(spectrum(symmetric, estimate).radius, 1.0 + stability_tolerance);
+        EXPECT_LT(critical_forward, 0.95 * limit) << "the forward sweep should fail here";
+    }
 }

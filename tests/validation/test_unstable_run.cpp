@@ -1,8 +1,10 @@
-// A deliberately unstable run: a small bonded UCS specimen stepped at 5 x its stable
-// time step. The numerical health check, called after every chunk of steps as a
-// scenario does, must stop it with a diagnosis naming the time step before any state
-// turns non-finite; the same specimen at 0.8 x the stable step stays healthy. And the
-// command line refuses a case file whose time step exceeds the stable one.
+// A deliberately unstable run: a small bonded UCS specimen stepped at 20 x its stable
+// time step (the pairwise-implicit dashpots keep it stable well beyond the springs'
+// limit, 1.3-2 x the estimate: their damped modes hold to 4-7 x it on the test clusters
+// of test_time_step_stability.cpp). The numerical health check, called after every chunk of steps
+// as a scenario does, must stop it with a diagnosis naming the time step before any state turns
+// non-finite; the same specimen at 0.8 x the stable step stays healthy. And the command line
+// refuses a case file whose time step exceeds the stable one.
 #include "../support/run_hfdem.hpp"
 #include "../support/tiny_cases.hpp"
 #include "io/case_config.hpp"
@@ -29,6 +31,7 @@ using hfdem::test::tiny_ucs;
 
 constexpr std::int64_t chunk = 10;       // steps between two health checks
 constexpr std::int64_t max_steps = 2000; // the blow-up must be caught well before this
+constexpr double too_large = 20.0;       // the unstable step over the stable one
 
 // The platen test's set-up: bottom platen fixed, top platen moving down.
 Specimen loaded_specimen() {
@@ -63,7 +66,7 @@ TEST(UnstableRun, TooLargeATimeStepIsDiagnosedBeforeAnythingIsNonFinite) {
     const double stable = specimen.stable_time_step;
     ASSERT_GT(stable, 0.0);
     EXPECT_EQ(sim.stable_time_step_estimate(), stable); // the set-up's, not recomputed
-    const double dt = 5.0 * stable;
+    const double dt = too_large * stable;
     sim.set_time_step(dt);
     const HealthLimits limits = platen_health_limits(sim);
 
@@ -84,7 +87,8 @@ TEST(UnstableRun, TooLargeATimeStepIsDiagnosedBeforeAnythingIsNonFinite) {
     EXPECT_NE(message.find(fmt::format("the stable step is about {:.4g} s", stable)),
               std::string::npos)
         << message;
-    EXPECT_NE(message.find("(5 x too large)"), std::string::npos) << message;
+    EXPECT_NE(message.find(fmt::format("({:.3g} x too large)", too_large)), std::string::npos)
+        << message;
     EXPECT_NE(message.find(fmt::format("step {}", sim.step_count())), std::string::npos) << message;
     std::printf("diagnosed at step %lld: %s\n", static_cast<long long>(sim.step_count()),
                 message.c_str());
