@@ -4,6 +4,8 @@
 // seeded random initial velocities so that every step has work to do.
 //
 //   peer_problem [--steps S] [--threads T] [--repeats R] [--write FILE] [--speed V] [--no-run]
+//                [--dashpots SCHEME[/SWEEP]]   (e.g. pairwise_implicit/forward; default: the
+//                                                engine's defaults)
 //
 // --write FILE writes the problem as a neutral text file that the peers' input
 // generators (bench/peers/make_inputs.py) read, so that every code runs the same
@@ -51,6 +53,7 @@ struct Options {
     std::string write_path;
     double speed = 0.05; // m/s: largest initial speed of a particle
     bool run = true;
+    const char* dashpots = nullptr; // --dashpots SCHEME[/SWEEP]; null: the defaults
 };
 
 Options parse(int argc, char** argv) {
@@ -70,10 +73,12 @@ Options parse(int argc, char** argv) {
             o.speed = std::atof(argv[++k]);
         else if (a == "--no-run")
             o.run = false;
+        else if (a == "--dashpots" && has_value)
+            o.dashpots = argv[++k];
         else {
             std::cerr << "usage: peer_problem [--steps S] [--threads T] [--repeats R] "
-                         "[--write FILE] "
-                         "[--speed V] [--no-run]\n";
+                         "[--write FILE] [--speed V] [--no-run] "
+                         "[--dashpots SCHEME[/SWEEP]]\n";
             std::exit(2);
         }
     }
@@ -145,7 +150,9 @@ Specimen make_problem(const CaseConfig& config, double speed_limit) {
 int main(int argc, char** argv) {
     const Options options = parse(argc, argv);
     omp_set_num_threads(options.threads);
-    const CaseConfig config = model_b();
+    CaseConfig config = model_b();
+    if (options.dashpots != nullptr)
+        config.damping = bench::damping_argument(options.dashpots);
 
     std::vector<double> seconds;
     std::size_t particles = 0, bonds = 0;

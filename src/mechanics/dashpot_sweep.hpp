@@ -48,15 +48,21 @@ struct ParticleGains {
 // -[C / (1 + C a)] u (a the pair's inverse effective mass times dt). Each of the
 // symmetric sweep's two passes takes the square root of that factor, u+ = u / s with
 // s = sqrt(1 + C a), F = -[C / (s (1 + s))] u, so that the two passes over a pair alone
-// are the same backward Euler step (docs/damping-and-time-step.md).
-enum class DashpotPass { whole_step, half_of_symmetric };
+// are the same backward Euler step (docs/damping-and-time-step.md). The first half pass
+// leaves its responses in the link (in place of the dashpot coefficients, which the
+// force evaluation writes again next step) and the second reuses them: the square roots
+// and divisions are paid once per step.
+enum class DashpotPass { whole_step, first_half, second_half };
 
-template <DashpotPass Pass> inline double dashpot_response(double damping, double a) {
+template <DashpotPass Pass> inline double dashpot_response(double& damping, double a) {
     if constexpr (Pass == DashpotPass::whole_step) {
         return damping / (1.0 + damping * a);
-    } else {
+    } else if constexpr (Pass == DashpotPass::first_half) {
         const double s = std::sqrt(1.0 + damping * a);
-        return damping / (s * (1.0 + s));
+        damping = damping / (s * (1.0 + s)); // the response, for the second half
+        return damping;
+    } else {
+        return damping; // the first half's response
     }
 }
 
@@ -66,12 +72,12 @@ template <DashpotPass Pass> inline double dashpot_response(double damping, doubl
 // u_s = (v_j - v_i) . s - (l_i w_i + l_j w_j) each obey u' = -C a u within the pair, with
 // a the pair's inverse effective mass; each pass scales them by a factor in (0, 1]
 // (dashpot_response), which only reduces |u|: the sweep is stable at any dt. The normal
-// dashpot force is bounded below by `floor`; a half pass lowers it by the force it
-// applied, so that the two passes together keep the bound. Updates the velocities and
+// dashpot force is bounded below by the link's floor; a half pass lowers it by the force
+// it applied, so that the two passes together keep the bound. Updates the velocities and
 // returns the dashpot forces applied (impulse / dt).
-template <DashpotPass Pass = DashpotPass::whole_step>
-inline PairForce apply_pair_dashpots(const DashpotLink& link, double& floor, ParticleGains gi,
-                                     ParticleGains gj, Vec2& vi, Vec2& vj, double& wi, double& wj) {
+template <DashpotPass Pass>
+inline PairForce apply_pair_dashpots(DashpotLink& link, ParticleGains gi, ParticleGains gj,
+                                     Vec2& vi, Vec2& vj, double& wi, double& wj) {
     const Vec2 n = link.normal, s = perp(n);
     double fn = 0.0, fs = 0.0;
     if (link.normal_damping > 0.0) {
@@ -80,9 +86,9 @@ inline PairForce apply_pair_dashpots(const DashpotLink& link, double& floor, Par
         const double response =
             dashpot_response<Pass>(link.normal_damping, gi.translation + gj.translation);
         fn = -response * dot(vj - vi, n);
-        fn = fn > floor ? fn : floor;
-        if constexpr (Pass == DashpotPass::half_of_symmetric)
-            floor -= fn;
+        fn = fn > link.normal_force_floor ? fn : link.normal_force_floor;
+        if constexpr (Pass != DashpotPass::whole_step)
+            link.normal_force_floor -= fn;
         vj += (fn * gj.translation) * n;
         vi -= (fn * gi.translation) * n;
     }
@@ -100,26 +106,26 @@ inline PairForce apply_pair_dashpots(const DashpotLink& link, double& floor, Par
     return dashpot_pair_force(n, fn, fs, link.lever_i, link.lever_j);
 }
 
-// The whole-step pass with the link's own floor.
+// The whole-step pass on a link that stays as it is.
 inline PairForce apply_pair_dashpots(const DashpotLink& link, ParticleGains gi, ParticleGains gj,
                                      Vec2& vi, Vec2& vj, double& wi, double& wj) {
-    double floor = link.normal_force_floor;
-    return apply_pair_dashpots<DashpotPass::whole_step>(link, floor, gi, gj, vi, vj, wi, wj);
+    DashpotLink copy = link;
+    return apply_pair_dashpots<DashpotPass::whole_step>(copy, gi, gj, vi, vj, wi, wj);
 }
 
 // The same against a rigid wall moving at `wall_velocity` (the wall plays i, infinitely
 // heavy; the particle plays j, lever_j).
-template <DashpotPass Pass = DashpotPass::whole_step>
-inline PairForce apply_wall_dashpots(const DashpotLink& link, double& floor, ParticleGains g,
-                                     Vec2 wall_velocity, Vec2& v, double& w) {
+template <DashpotPass Pass>
+inline PairForce apply_wall_dashpots(DashpotLink& link, ParticleGains g, Vec2 wall_velocity,
+                                     Vec2& v, double& w) {
     const Vec2 n = link.normal, s = perp(n);
     double fn = 0.0, fs = 0.0;
     if (link.normal_damping > 0.0) {
         fn =
             -dashpot_response<Pass>(link.normal_damping, g.translation) * dot(v - wall_velocity, n);
-        fn = fn > floor ? fn : floor;
-        if constexpr (Pass == DashpotPass::half_of_symmetric)
-            floor -= fn;
+        fn = fn > link.normal_force_floor ? fn : link.normal_force_floor;
+        if constexpr (Pass != DashpotPass::whole_step)
+            link.normal_force_floor -= fn;
         v += (fn * g.translation) * n;
     }
     if (link.shear_damping > 0.0) {
@@ -134,8 +140,8 @@ inline PairForce apply_wall_dashpots(const DashpotLink& link, double& floor, Par
 
 inline PairForce apply_wall_dashpots(const DashpotLink& link, ParticleGains g, Vec2 wall_velocity,
                                      Vec2& v, double& w) {
-    double floor = link.normal_force_floor;
-    return apply_wall_dashpots<DashpotPass::whole_step>(link, floor, g, wall_velocity, v, w);
+    DashpotLink copy = link;
+    return apply_wall_dashpots<DashpotPass::whole_step>(copy, g, wall_velocity, v, w);
 }
 
 // An order of the pairs (i, j) in which the sweep can run in parallel and still give the

@@ -15,6 +15,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace hfdem {
 
@@ -493,75 +494,91 @@ void Simulation::integrate_with_dashpot_sweep() {
     const double dt = dt_;
     const double limit = 0.25 * parameters_.neighbour_skin * parameters_.neighbour_skin;
     const bool symmetric = parameters_.damping.sweep == DashpotSweep::symmetric;
-    // One pass over a pair: over the whole step, or one of the symmetric sweep's two
-    // halves (each pass adds its forces, impulse / dt, to the step's dashpot forces; a
-    // half pass spends part of the link's no-tension floor, which the force loop rewrites
-    // every step).
-    const auto apply_pair = [&](std::int32_t a, std::int32_t b, DashpotLink& link, PairForce& out) {
-        if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
-            return;
-        const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
-        const ParticleGains gi{gain_t[i], gain_r[i]}, gj{gain_t[j], gain_r[j]};
-        const PairForce f =
-            symmetric
-                ? apply_pair_dashpots<DashpotPass::half_of_symmetric>(link, link.normal_force_floor,
-                                                                      gi, gj, velocity[i],
-                                                                      velocity[j], spin[i], spin[j])
-                : apply_pair_dashpots(link, gi, gj, velocity[i], velocity[j], spin[i], spin[j]);
-        out.force_on_j += f.force_on_j;
-        out.moment_i += f.moment_i;
-        out.moment_j += f.moment_j;
-    };
-    const auto apply_wall = [&](std::size_t k) {
-        DashpotLink& link = wall_dashpots_[k];
-        if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
-            return;
-        const WallContact& c = wall_contacts_[k];
-        const auto p = static_cast<std::size_t>(c.particle);
-        Wall& wall = walls_[c.side];
-        const Vec2 normal = inward_normal(c.side);
-        const ParticleGains g{gain_t[p], gain_r[p]};
-        const Vec2 wall_velocity = wall.inward_velocity * normal;
-        const PairForce f =
-            symmetric ? apply_wall_dashpots<DashpotPass::half_of_symmetric>(
-                            link, link.normal_force_floor, g, wall_velocity, velocity[p], spin[p])
-                      : apply_wall_dashpots(link, g, wall_velocity, velocity[p], spin[p]);
-        wall_contact_forces_[k].force_on_j += f.force_on_j;
-        wall_contact_forces_[k].moment_j += f.moment_j;
-        wall.normal_force += dot(f.force_on_j, normal);
-        wall.shear_force += dot(f.force_on_j, perp(normal));
-    };
-    const auto sweep_block = [&](std::int32_t block, bool reverse) {
-        const std::int32_t begin = sweep.block_begin(block), end = sweep.block_end(block);
-        for (std::int32_t q = begin; q < end; ++q) {
-            const SweepOrder::Entry e = order[reverse ? end - 1 - (q - begin) : q];
-            apply_pair(e.i, e.j, bond_links[e.pair], bond_forces[e.pair]);
-        }
-    };
-    // The bonds' colours in parallel (any order of the blocks within a colour gives the
-    // same result), then the serial part: the left-over blocks, the contacts, the walls.
-    const auto sweep_colour = [&](std::size_t c, bool reverse) {
-        const std::int64_t begin = sweep.colour_offsets[c];
-        const std::int64_t end = sweep.colour_offsets[c + 1];
+    // One pass over the pairs, its kind a template argument so that the pair update
+    // inlines: over the whole step, or one of the symmetric sweep's two halves (each pass
+    // adds its forces, impulse / dt, to the step's dashpot forces).
+    const auto pass = [&]<DashpotPass Pass>(std::integral_constant<DashpotPass, Pass>,
+                                            bool reverse) {
+        const auto apply_pair = [&](std::int32_t a, std::int32_t b, DashpotLink& link,
+                                    PairForce& out) {
+            if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
+                return;
+            const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
+            const PairForce f =
+                apply_pair_dashpots<Pass>(link, {gain_t[i], gain_r[i]}, {gain_t[j], gain_r[j]},
+                                          velocity[i], velocity[j], spin[i], spin[j]);
+            out.force_on_j += f.force_on_j;
+            out.moment_i += f.moment_i;
+            out.moment_j += f.moment_j;
+        };
+        const auto apply_wall = [&](std::size_t k) {
+            DashpotLink& link = wall_dashpots_[k];
+            if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
+                return;
+            const WallContact& c = wall_contacts_[k];
+            const auto p = static_cast<std::size_t>(c.particle);
+            Wall& wall = walls_[c.side];
+            const Vec2 normal = inward_normal(c.side);
+            const PairForce f = apply_wall_dashpots<Pass>(
+                link, {gain_t[p], gain_r[p]}, wall.inward_velocity * normal, velocity[p], spin[p]);
+            wall_contact_forces_[k].force_on_j += f.force_on_j;
+            wall_contact_forces_[k].moment_j += f.moment_j;
+            wall.normal_force += dot(f.force_on_j, normal);
+            wall.shear_force += dot(f.force_on_j, perp(normal));
+        };
+        const auto sweep_block = [&](std::int32_t block) {
+            const std::int32_t begin = sweep.block_begin(block), end = sweep.block_end(block);
+            if (reverse) {
+                for (std::int32_t q = end; q-- > begin;)
+                    apply_pair(order[q].i, order[q].j, bond_links[order[q].pair],
+                               bond_forces[order[q].pair]);
+            } else {
+                for (std::int32_t q = begin; q < end; ++q)
+                    apply_pair(order[q].i, order[q].j, bond_links[order[q].pair],
+                               bond_forces[order[q].pair]);
+            }
+        };
+        // The bonds' colours in parallel (any order of the blocks within a colour gives the
+        // same result), and the serial part: the left-over blocks, the contacts, the walls;
+        // the reverse pass runs all of it backwards.
+        const auto sweep_colour = [&](std::size_t c) {
+            const std::int64_t begin = sweep.colour_offsets[c];
+            const std::int64_t end = sweep.colour_offsets[c + 1];
 #pragma omp for schedule(static)
-        for (std::int64_t q = begin; q < end; ++q)
-            sweep_block(blocks[q], reverse);
-    };
-    const auto sweep_serial_forward = [&] {
-        for (const std::int32_t block : sweep.serial)
-            sweep_block(block, false);
-        for (std::size_t k = 0; k < contacts_.size(); ++k)
-            apply_pair(contacts_[k].i, contacts_[k].j, contact_dashpots_[k], contact_forces_[k]);
-        for (std::size_t k = 0; k < wall_contacts_.size(); ++k)
-            apply_wall(k);
-    };
-    const auto sweep_serial_reverse = [&] {
-        for (std::size_t k = wall_contacts_.size(); k-- > 0;)
-            apply_wall(k);
-        for (std::size_t k = contacts_.size(); k-- > 0;)
-            apply_pair(contacts_[k].i, contacts_[k].j, contact_dashpots_[k], contact_forces_[k]);
-        for (std::size_t b = sweep.serial.size(); b-- > 0;)
-            sweep_block(sweep.serial[b], true);
+            for (std::int64_t q = begin; q < end; ++q)
+                sweep_block(blocks[q]);
+        };
+        const auto sweep_serial = [&] {
+#pragma omp single
+            {
+                if (reverse) {
+                    for (std::size_t k = wall_contacts_.size(); k-- > 0;)
+                        apply_wall(k);
+                    for (std::size_t k = contacts_.size(); k-- > 0;)
+                        apply_pair(contacts_[k].i, contacts_[k].j, contact_dashpots_[k],
+                                   contact_forces_[k]);
+                    for (std::size_t b = sweep.serial.size(); b-- > 0;)
+                        sweep_block(sweep.serial[b]);
+                } else {
+                    for (const std::int32_t block : sweep.serial)
+                        sweep_block(block);
+                    for (std::size_t k = 0; k < contacts_.size(); ++k)
+                        apply_pair(contacts_[k].i, contacts_[k].j, contact_dashpots_[k],
+                                   contact_forces_[k]);
+                    for (std::size_t k = 0; k < wall_contacts_.size(); ++k)
+                        apply_wall(k);
+                }
+            }
+        };
+        if (reverse) {
+            sweep_serial();
+            for (std::size_t c = colours; c-- > 0;)
+                sweep_colour(c);
+        } else {
+            for (std::size_t c = 0; c < colours; ++c)
+                sweep_colour(c);
+            sweep_serial();
+        }
     };
     double max_drift = 0.0;
 #pragma omp parallel if (n >= parameters_.parallel_min_items)
@@ -571,17 +588,12 @@ void Simulation::integrate_with_dashpot_sweep() {
             velocity[q] += gain_t[q] * force[q];
             spin[q] += gain_r[q] * moment[q];
         }
-        for (std::size_t c = 0; c < colours; ++c)
-            sweep_colour(c, false);
-#pragma omp single
-        {
-            sweep_serial_forward();
-            if (symmetric)
-                sweep_serial_reverse();
+        if (symmetric) {
+            pass(std::integral_constant<DashpotPass, DashpotPass::first_half>{}, false);
+            pass(std::integral_constant<DashpotPass, DashpotPass::second_half>{}, true);
+        } else {
+            pass(std::integral_constant<DashpotPass, DashpotPass::whole_step>{}, false);
         }
-        if (symmetric)
-            for (std::size_t c = colours; c-- > 0;)
-                sweep_colour(c, true);
 #pragma omp for schedule(static) reduction(max : max_drift)
         for (std::int64_t q = 0; q < n; ++q) {
             position[q] += dt * velocity[q];
