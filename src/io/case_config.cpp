@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -512,7 +513,7 @@ class Loader {
                             unit_suffix(key));
             if (!in_range(key, x))
                 return fail("got " + format_number(x) + ", expected " + describe_range(key) +
-                            unit_suffix(key));
+                            unit_suffix(key) + unit_slip_hint(key, x));
             return unit_to_si(x, key.unit);
         }
         case ValueKind::integer: {
@@ -564,6 +565,22 @@ class Loader {
         return key.unit.symbol.empty() ? std::string{} : " (" + std::string(key.unit.symbol) + ")";
     }
 
+    // A value many orders of magnitude outside a physical range is most likely in another
+    // unit (84e9 for 84 GPa): say so.
+    static std::string unit_slip_hint(const SchemaKey& key, double x) {
+        if (key.unit.symbol.empty() || !key.lower || !key.upper)
+            return {};
+        double factor = 0.0;
+        if (x > key.upper->value && key.upper->value > 0.0)
+            factor = x / key.upper->value;
+        else if (x > 0.0 && x < key.lower->value)
+            factor = key.lower->value / x;
+        if (factor < 1e3)
+            return {};
+        return fmt::format(
+            "; that is about 1e{:.0f} times outside the physical range: is it in {}?",
+            std::floor(std::log10(factor)), key.unit.symbol);
+    }
     static bool in_range(const SchemaKey& key, double x) {
         if (key.lower && (key.lower->inclusive ? x < key.lower->value : x <= key.lower->value))
             return false;

@@ -213,12 +213,6 @@ Bound lt(double v) {
 Bound le(double v) {
     return {v, true};
 }
-Range positive() {
-    return {gt(0.0), {}};
-}
-Range non_negative() {
-    return {ge(0.0), {}};
-}
 
 Presence optional_key() {
     return {};
@@ -606,30 +600,31 @@ CaseSchema make_schema() {
         required_key(), "Shape of the specimen: a rectangle [0, width] x [0, height] or a disc.",
         [](auto& c) -> auto& { return c.packing.shape.outline; }));
     k.push_back(real(
-        "specimen.width_mm", mm, positive(), required_when("specimen.outline", "rectangle"),
+        "specimen.width_mm", mm, {gt(0.0), le(1e5)}, required_when("specimen.outline", "rectangle"),
         "Width of a rectangular specimen (along x).",
         [](auto& c) -> auto& { return c.packing.shape.width; }));
     k.push_back(real(
-        "specimen.height_mm", mm, positive(), required_when("specimen.outline", "rectangle"),
+        "specimen.height_mm", mm, {gt(0.0), le(1e5)},
+        required_when("specimen.outline", "rectangle"),
         "Height of a rectangular specimen (along y, the loading axis of the UCS "
         "test).",
         [](auto& c) -> auto& { return c.packing.shape.height; }));
     k.push_back(real(
-        "specimen.diameter_mm", mm, positive(), required_when("specimen.outline", "disc"),
+        "specimen.diameter_mm", mm, {gt(0.0), le(1e5)}, required_when("specimen.outline", "disc"),
         "Diameter of a disc specimen.", [](auto& c) -> auto& { return c.packing.shape.diameter; }));
     k.push_back(real(
-        "specimen.borehole_diameter_mm", mm, non_negative(), optional_key(),
+        "specimen.borehole_diameter_mm", mm, {ge(0.0), le(1e4)}, optional_key(),
         "Diameter of a central circular borehole (the inner envelope of its ring "
         "of particles); 0 means no borehole.",
         [](auto& c) -> auto& { return c.packing.shape.borehole_diameter; }));
     k.push_back(real(
-        "specimen.radius_min_mm", mm, positive(), required_key(),
+        "specimen.radius_min_mm", mm, {ge(1e-3), le(1e3)}, required_key(),
         "Smallest particle radius r_min; radii are drawn uniformly in [r_min, "
         "r_max].",
         [](auto& c) -> auto& { return c.packing.radius_min; }));
     k.push_back(real(
-        "specimen.radius_max_mm", mm, positive(), required_key(), "Largest particle radius r_max.",
-        [](auto& c) -> auto& { return c.packing.radius_max; }));
+        "specimen.radius_max_mm", mm, {ge(1e-3), le(1e3)}, required_key(),
+        "Largest particle radius r_max.", [](auto& c) -> auto& { return c.packing.radius_max; }));
     k.push_back(integer(
         "specimen.seed", none, {ge(0.0), {}}, optional_key(),
         "Seed of the packing's random generator: the same seed gives the same "
@@ -645,25 +640,25 @@ CaseSchema make_schema() {
         "ring); docs/packing.md, \"Ring radius\".",
         [](auto& c) -> auto& { return c.packing.ring_size; }));
     k.push_back(real(
-        "specimen.contact_tolerance_mm", mm, positive(), optional_key(),
+        "specimen.contact_tolerance_mm", mm, {gt(0.0), le(1.0)}, optional_key(),
         "Two particles touch (and are bonded) when their gap is below this.",
         [](auto& c) -> auto& { return c.packing.contact_tolerance; }));
 
     // [rock]
     k.push_back(real(
-        "rock.density_kg_m3", units::kg_per_m3, positive(), optional_key(), "Particle density rho.",
-        [](auto& c) -> auto& { return c.rock.density; }));
+        "rock.density_kg_m3", units::kg_per_m3, {ge(100.0), le(3e4)}, optional_key(),
+        "Particle density rho.", [](auto& c) -> auto& { return c.rock.density; }));
     k.push_back(real(
-        "rock.young_modulus_gpa", gpa, positive(), optional_key(),
+        "rock.young_modulus_gpa", gpa, {ge(1e-3), le(2e3)}, optional_key(),
         "Particle Young's modulus E_p, sets the bond and contact normal stiffness "
         "(E4).",
         [](auto& c) -> auto& { return c.rock.young_modulus; }));
     k.push_back(real(
-        "rock.stiffness_ratio", none, positive(), optional_key(),
+        "rock.stiffness_ratio", none, {gt(0.0), le(10.0)}, optional_key(),
         "Shear to normal stiffness ratio alpha = k_s / k_n (E4).",
         [](auto& c) -> auto& { return c.rock.stiffness_ratio; }));
     k.push_back(real(
-        "rock.friction", none, non_negative(), optional_key(),
+        "rock.friction", none, {ge(0.0), le(10.0)}, optional_key(),
         "Friction coefficient mu_p = tan(phi_p) of unbonded particle contacts.",
         [](auto& c) -> auto& { return c.rock.friction; }));
     k.push_back(real(
@@ -671,21 +666,21 @@ CaseSchema make_schema() {
         "Particle Poisson's ratio nu_p; enters the wall law only.",
         [](auto& c) -> auto& { return c.rock.poisson_ratio; }));
     k.push_back(real(
-        "rock.tensile_strength_mpa", mpa, positive(), optional_key(),
+        "rock.tensile_strength_mpa", mpa, {gt(0.0), le(1e7)}, optional_key(),
         "Bond tensile strength sigma_c (E9).",
         [](auto& c) -> auto& { return c.rock.tensile_strength; }));
     k.push_back(real(
-        "rock.shear_strength_mpa", mpa, positive(), optional_key(),
+        "rock.shear_strength_mpa", mpa, {gt(0.0), le(1e7)}, optional_key(),
         "Bond shear strength tau_c (E10).",
         [](auto& c) -> auto& { return c.rock.shear_strength; }));
     k.push_back(real(
-        "rock.thickness_m", units::m, positive(), optional_key(),
+        "rock.thickness_m", units::m, {gt(0.0), le(100.0)}, optional_key(),
         "Out-of-plane thickness t of the 2D specimen.",
         [](auto& c) -> auto& { return c.rock.thickness; }));
 
     // [wall]
     k.push_back(real(
-        "wall.young_modulus_gpa", gpa, positive(), optional_key(),
+        "wall.young_modulus_gpa", gpa, {ge(1e-3), le(1e4)}, optional_key(),
         "Young's modulus E_w of the walls and platens.",
         [](auto& c) -> auto& { return c.wall.young_modulus; }));
     k.push_back(real(
@@ -693,13 +688,13 @@ CaseSchema make_schema() {
         "Poisson's ratio nu_w of the walls and platens.",
         [](auto& c) -> auto& { return c.wall.poisson_ratio; }));
     k.push_back(real(
-        "wall.friction", none, non_negative(), optional_key(),
+        "wall.friction", none, {ge(0.0), le(10.0)}, optional_key(),
         "Friction coefficient mu_w = tan(phi_w) between particles and walls.",
         [](auto& c) -> auto& { return c.wall.friction; }));
 
     // [damping]
     k.push_back(real(
-        "damping.beta", none, non_negative(), optional_key(),
+        "damping.beta", none, {ge(0.0), le(100.0)}, optional_key(),
         "Dashpot factor: C_n = beta * 2 sqrt(m_ij k_n) (E13); 1 reproduces the "
         "source, 0 switches the dashpots off.",
         [](auto& c) -> auto& { return c.damping.beta; }));
@@ -723,7 +718,7 @@ CaseSchema make_schema() {
 
     // [loading]
     k.push_back(real(
-        "loading.strain_rate_per_s", units::per_s, positive(), optional_key(),
+        "loading.strain_rate_per_s", units::per_s, {gt(0.0), le(1e4)}, optional_key(),
         "Platen closing speed divided by the specimen height (or diameter).",
         [](auto& c) -> auto& { return c.loading.strain_rate; }));
     k.push_back(real(
@@ -756,7 +751,7 @@ CaseSchema make_schema() {
         "Applied to the automatic stable time step.",
         [](auto& c) -> auto& { return c.time.safety_factor; }));
     k.push_back(real(
-        "time.time_step_s", units::s, positive(),
+        "time.time_step_s", units::s, {gt(0.0), le(1e-2)},
         optional_key("automatic (the stable step x safety_factor)"),
         "User override of the time step; must not exceed the stable step.",
         [](auto& c) -> auto& { return c.time.time_step; }));
@@ -769,7 +764,7 @@ CaseSchema make_schema() {
         "pairwise_implicit dashpot scheme only).",
         [](auto& c) -> auto& { return c.time.step_estimate; }));
     k.push_back(real(
-        "time.density_scaling", none, {ge(1.0), {}}, optional_key(),
+        "time.density_scaling", none, {ge(1.0), le(1e8)}, optional_key(),
         "Mass scaling factor, for quasi-static calibration tests only; reported "
         "when used.",
         [](auto& c) -> auto& { return c.time.density_scaling; }));
@@ -785,7 +780,7 @@ CaseSchema make_schema() {
         "the key moments (docs/hydrofrac.md); 0: none.",
         [](auto& c) -> auto& { return c.output.snapshot_interval_steps; }));
     k.push_back(real(
-        "output.stress_map_spacing_mm", units::mm, {gt(0.0), {}}, optional_key(),
+        "output.stress_map_spacing_mm", units::mm, {gt(0.0), le(1e4)}, optional_key(),
         "Hydrofrac: grid spacing of the stress maps stress_map_before_injection.csv and "
         "stress_map_before_initiation.csv (E22), over the specimen's outline.",
         [](auto& c) -> auto& { return c.output.stress_map_spacing; }));
@@ -811,21 +806,21 @@ CaseSchema make_schema() {
 
     // [fluid]
     k.push_back(real(
-        "fluid.zero_load_aperture_m", units::m, positive(), optional_key(),
+        "fluid.zero_load_aperture_m", units::m, {ge(1e-12), le(1e-2)}, optional_key(),
         "w0: aperture of two particles that just touch (E15, E16); calibrated by the "
         "permeability test (Table 1: 7.028e-7 for model A, 5.775e-7 for model B).",
         [](auto& c) -> auto& { return c.fluid.channel.zero_load_aperture; }));
     k.push_back(real(
-        "fluid.closure_stress_mpa", mpa, positive(), optional_key(),
+        "fluid.closure_stress_mpa", mpa, {gt(0.0), le(1e4)}, optional_key(),
         "sigma_0: F0 = sigma_0 D t is the compressive normal force that halves the aperture "
         "(E15).",
         [](auto& c) -> auto& { return c.fluid.channel.closure_stress; }));
     k.push_back(real(
-        "fluid.viscosity_pa_s", units::pa_s, positive(), optional_key(),
+        "fluid.viscosity_pa_s", units::pa_s, {ge(1e-6), le(1e6)}, optional_key(),
         "Dynamic viscosity mu of the fluid (E14); the reference fluids are 1e-4 and 0.1.",
         [](auto& c) -> auto& { return c.fluid.fluid.viscosity; }));
     k.push_back(real(
-        "fluid.bulk_modulus_gpa", gpa, positive(), optional_key(),
+        "fluid.bulk_modulus_gpa", gpa, {ge(1e-4), le(1e3)}, optional_key(),
         "Bulk modulus K_f of the fluid (E17).",
         [](auto& c) -> auto& { return c.fluid.fluid.bulk_modulus; }));
     k.push_back(real(
@@ -885,7 +880,7 @@ CaseSchema make_schema() {
         optional_key(), "The left side: sealed or held at left_pressure_mpa.",
         [](auto& c) -> auto& { return c.fluid.boundaries[0].kind; }));
     k.push_back(real(
-        "fluid.boundary.left_pressure_mpa", mpa, non_negative(), optional_key(),
+        "fluid.boundary.left_pressure_mpa", mpa, {ge(0.0), le(1e4)}, optional_key(),
         "Pressure of the left side's reservoir when it is fixed_pressure.",
         [](auto& c) -> auto& { return c.fluid.boundaries[0].pressure; }));
     k.push_back(choice<FluidBoundaryKind>(
@@ -895,7 +890,7 @@ CaseSchema make_schema() {
         optional_key(), "The right side: sealed or held at right_pressure_mpa.",
         [](auto& c) -> auto& { return c.fluid.boundaries[1].kind; }));
     k.push_back(real(
-        "fluid.boundary.right_pressure_mpa", mpa, non_negative(), optional_key(),
+        "fluid.boundary.right_pressure_mpa", mpa, {ge(0.0), le(1e4)}, optional_key(),
         "Pressure of the right side's reservoir when it is fixed_pressure.",
         [](auto& c) -> auto& { return c.fluid.boundaries[1].pressure; }));
     k.push_back(choice<FluidBoundaryKind>(
@@ -905,7 +900,7 @@ CaseSchema make_schema() {
         optional_key(), "The bottom side: sealed or held at bottom_pressure_mpa.",
         [](auto& c) -> auto& { return c.fluid.boundaries[2].kind; }));
     k.push_back(real(
-        "fluid.boundary.bottom_pressure_mpa", mpa, non_negative(), optional_key(),
+        "fluid.boundary.bottom_pressure_mpa", mpa, {ge(0.0), le(1e4)}, optional_key(),
         "Pressure of the bottom side's reservoir when it is fixed_pressure.",
         [](auto& c) -> auto& { return c.fluid.boundaries[2].pressure; }));
     k.push_back(choice<FluidBoundaryKind>(
@@ -915,17 +910,17 @@ CaseSchema make_schema() {
         optional_key(), "The top side: sealed or held at top_pressure_mpa.",
         [](auto& c) -> auto& { return c.fluid.boundaries[3].kind; }));
     k.push_back(real(
-        "fluid.boundary.top_pressure_mpa", mpa, non_negative(), optional_key(),
+        "fluid.boundary.top_pressure_mpa", mpa, {ge(0.0), le(1e4)}, optional_key(),
         "Pressure of the top side's reservoir when it is fixed_pressure.",
         [](auto& c) -> auto& { return c.fluid.boundaries[3].pressure; }));
 
     // [confinement]
     k.push_back(real(
-        "confinement.stress_x_mpa", mpa, non_negative(), optional_key(),
+        "confinement.stress_x_mpa", mpa, {ge(0.0), le(1e4)}, optional_key(),
         "Target stress of the left and right servo walls (compression positive).",
         [](auto& c) -> auto& { return c.confinement.stress_x; }));
     k.push_back(real(
-        "confinement.stress_y_mpa", mpa, non_negative(), optional_key(),
+        "confinement.stress_y_mpa", mpa, {ge(0.0), le(1e4)}, optional_key(),
         "Target stress of the bottom and top servo walls.",
         [](auto& c) -> auto& { return c.confinement.stress_y; }));
     k.push_back(integer(
@@ -934,7 +929,7 @@ CaseSchema make_schema() {
         "excites little ringing of the specimen).",
         [](auto& c) -> auto& { return c.confinement.ramp_steps; }));
     k.push_back(real(
-        "confinement.max_wall_speed_m_s", units::m_per_s, positive(), optional_key(),
+        "confinement.max_wall_speed_m_s", units::m_per_s, {gt(0.0), le(1e4)}, optional_key(),
         "The servo walls move no faster than this while confining: a wall that closes on the "
         "specimen faster sends a stress wave of about rho c v into it (2.6 MPa at 0.2 m/s in "
         "granite) and can break the edge bonds.",
@@ -990,7 +985,7 @@ CaseSchema make_schema() {
 
     // [injection]
     k.push_back(real(
-        "injection.pressurizing_rate_mpa_s", units::mpa_per_s, positive(), optional_key(),
+        "injection.pressurizing_rate_mpa_s", units::mpa_per_s, {gt(0.0), le(1e8)}, optional_key(),
         "R: the borehole is pumped at Q_in = R V_b / K_f (V_b its apparent volume at the start "
         "of injection), the rate at which a sealed, rigid borehole's pressure would rise by "
         "R. The default (1 MPa per ms) is quasi-static for the mechanics: 30 MPa take 30 ms, "
@@ -1005,7 +1000,7 @@ CaseSchema make_schema() {
         "and the margin injection.fluid_boundary_margin has passed (a TOML boolean).",
         [](auto& c) -> auto& { return c.injection.stop_at_fluid_boundary; }));
     k.push_back(real(
-        "injection.fluid_boundary_margin", none, non_negative(), optional_key(),
+        "injection.fluid_boundary_margin", none, {ge(0.0), le(100.0)}, optional_key(),
         "With stop_at_fluid_boundary: the run goes on after the fluid reached the outline for "
         "this fraction of the injection time that took, so that the pressure's fall after "
         "breakdown is recorded.",
@@ -1016,7 +1011,7 @@ CaseSchema make_schema() {
         "the peak (checked every output interval); 0: off.",
         [](auto& c) -> auto& { return c.injection.stop_pressure_fraction; }));
     k.push_back(real(
-        "injection.max_time_s", units::s, non_negative(), optional_key(),
+        "injection.max_time_s", units::s, {ge(0.0), le(1e6)}, optional_key(),
         "Stop after this much simulated time since the start of injection; 0: no limit.",
         [](auto& c) -> auto& { return c.injection.max_time; }));
     k.push_back(choice<bool>(
@@ -1033,7 +1028,7 @@ CaseSchema make_schema() {
 
     // [checkpoint]
     k.push_back(real(
-        "checkpoint.interval_wall_s", units::s, non_negative(), optional_key(),
+        "checkpoint.interval_wall_s", units::s, {ge(0.0), le(1e7)}, optional_key(),
         "A checkpoint is written once this much wall-clock time has passed since the last "
         "one (checked after each output interval, and after each fluid step of the "
         "permeability test's fluid-only phases); 0 switches it off.",

@@ -106,7 +106,7 @@ TEST(CaseOverrides, BadOverridesNameTheKeyAndSaySetByTheCommandLine) {
         return std::string("no error");
     };
     const std::string range = message({{"fluid.viscosity_pa_s", "-1"}});
-    EXPECT_NE(range.find("key 'fluid.viscosity_pa_s': got -1, expected value > 0"),
+    EXPECT_NE(range.find("key 'fluid.viscosity_pa_s': got -1, expected 1e-6 <= value <= 1e6"),
               std::string::npos)
         << range;
     EXPECT_NE(range.find("(set by --set)"), std::string::npos) << range;
