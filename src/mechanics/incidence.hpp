@@ -1,5 +1,7 @@
 #pragma once
 
+#include "mechanics/pair_force.hpp"
+
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +24,26 @@ struct Incidence {
     // Builds the table for pairs (first[k], second[k]); reuses the storage.
     template <class PairRange> void build(std::size_t particle_count, const PairRange& pairs);
 };
+
+// Adds particle p's interactions to (force, moment) in the table's order: those where it
+// is j (+force_on_j, moment_j), then those where it is i (-force_on_j, moment_i).
+inline void add_incident_forces(const Incidence& table, const PairForce* __restrict forces,
+                                std::size_t p, Vec2& force, double& moment) {
+    const std::int32_t* __restrict entries = table.entries.data();
+    const std::int32_t begin = table.offsets[p];
+    const std::int32_t middle = table.split[p];
+    const std::int32_t end = table.offsets[p + 1];
+    for (std::int32_t q = begin; q < middle; ++q) { // p is j
+        const PairForce& f = forces[entries[q]];
+        force += f.force_on_j;
+        moment += f.moment_j;
+    }
+    for (std::int32_t q = middle; q < end; ++q) { // p is i
+        const PairForce& f = forces[entries[q]];
+        force -= f.force_on_j;
+        moment += f.moment_i;
+    }
+}
 
 template <class PairRange>
 void Incidence::build(std::size_t particle_count, const PairRange& pairs) {

@@ -8,6 +8,7 @@
 #include "core/vec2.hpp"
 #include "mechanics/dashpot_sweep.hpp"
 #include "mechanics/pair_force.hpp"
+#include "mechanics/scatter_blocks.hpp"
 
 #include <cstdint>
 #include <omp.h>
@@ -40,6 +41,31 @@ struct PairOutcome {
 //   void separate(Record&) const;  (only when skips_separated)
 //   PairOutcome evaluate(Record&, const PairKinematics&, double r_i, double r_j,
 //                        DashpotLink* deferred) const;
+
+// One record's evaluation, the body of both loops below: the law's forces on the pair
+// (none for a separated pair of a law that skips those, whose dashpots it clears).
+template <class Law>
+inline PairOutcome evaluate_record(const Law& law, typename Law::Record& record,
+                                   const Vec2* __restrict position, const Vec2* __restrict velocity,
+                                   const double* __restrict spin, const double* __restrict radius,
+                                   DashpotLink* link) {
+    const auto i = static_cast<std::size_t>(record.i);
+    const auto j = static_cast<std::size_t>(record.j);
+    if constexpr (Law::skips_separated) {
+        const Vec2 delta = position[j] - position[i];
+        const double reach = radius[i] + radius[j];
+        if (norm_squared(delta) >= reach * reach) {
+            law.separate(record);
+            if (link != nullptr)
+                *link = DashpotLink{};
+            return PairOutcome{};
+        }
+    }
+    const PairKinematics kin =
+        pair_kinematics(position[i], position[j], velocity[i], velocity[j], spin[i], spin[j]);
+    return law.evaluate(record, kin, radius[i], radius[j], link);
+}
+
 // For every record k the loop forms the relative kinematics of its particles (spec
 // section 1), writes the law's forces to forces[k] and, when `dashpots` is not null (the
 // pairwise-implicit scheme), lets the law write its deferred dashpots to dashpots[k]
@@ -68,27 +94,78 @@ void evaluate_pairs(const Law& law, const PairLoopParticles& particles,
                 : nullptr;
 #pragma omp for schedule(static)
         for (std::int64_t k = 0; k < count; ++k) {
-            auto& record = record_data[k];
-            const auto i = static_cast<std::size_t>(record.i);
-            const auto j = static_cast<std::size_t>(record.j);
             DashpotLink* link = dashpots != nullptr ? dashpots + k : nullptr;
-            if constexpr (Law::skips_separated) {
-                const Vec2 delta = position[j] - position[i];
-                const double reach = radius[i] + radius[j];
-                if (norm_squared(delta) >= reach * reach) {
-                    law.separate(record);
-                    forces[k] = PairForce{};
-                    if (link != nullptr)
-                        *link = DashpotLink{};
-                    continue;
-                }
-            }
-            const PairKinematics kin = pair_kinematics(position[i], position[j], velocity[i],
-                                                       velocity[j], spin[i], spin[j]);
-            const PairOutcome outcome = law.evaluate(record, kin, radius[i], radius[j], link);
+            const PairOutcome outcome =
+                evaluate_record(law, record_data[k], position, velocity, spin, radius, link);
             forces[k] = outcome.force;
             if (outcome.event && events != nullptr)
                 events->push_back(static_cast<std::int32_t>(k));
+        }
+    }
+}
+
+// Where the fused loop adds its forces: each particle's force and moment.
+struct PairLoopSums {
+    Vec2* __restrict force;
+    double* __restrict moment;
+};
+
+// The loop above with the per-particle sums fused in (mechanics/scatter_blocks.hpp):
+// it still writes forces[k] (outputs, the dashpot sweep and the fluid read them), and
+// over the blocks, one thread per block, each block's records in order, it sets its
+// particles' sums to zero and then adds every record's forces to those of its two
+// particles that are the block's own (i always is: ScatterBlocks cuts the records by
+// i): -force_on_j and moment_i to i, force_on_j and moment_j to j, the gather's terms.
+// Every particle not in the blocks' halo then holds the gather's sum of its records bit
+// for bit; the caller sums the halo particles again (through the Incidence table).
+// Events are appended as above; a thread's blocks are consecutive, so its events are.
+template <class Law>
+void evaluate_pairs_scattered(const Law& law, const PairLoopParticles& particles,
+                              std::span<typename Law::Record> records, PairForce* __restrict forces,
+                              DashpotLink* __restrict dashpots,
+                              std::vector<std::vector<std::int32_t>>* events_by_thread,
+                              const ScatterBlocks& blocks, const PairLoopSums& sums,
+                              std::int64_t parallel_min_items) {
+    const auto count = static_cast<std::int64_t>(records.size());
+    const auto block_count = static_cast<std::int64_t>(blocks.block_count());
+    typename Law::Record* __restrict record_data = records.data();
+    const Vec2* __restrict position = particles.position;
+    const Vec2* __restrict velocity = particles.velocity;
+    const double* __restrict spin = particles.spin;
+    const double* __restrict radius = particles.radius;
+    Vec2* __restrict force_out = sums.force;
+    double* __restrict moment_out = sums.moment;
+    const std::int32_t* __restrict particle_offsets = blocks.particle_offsets.data();
+    const std::int32_t* __restrict record_offsets = blocks.record_offsets.data();
+#pragma omp parallel if (count >= parallel_min_items && block_count > 1)
+    {
+        std::vector<std::int32_t>* events =
+            events_by_thread != nullptr
+                ? &(*events_by_thread)[static_cast<std::size_t>(omp_get_thread_num())]
+                : nullptr;
+#pragma omp for schedule(static)
+        for (std::int64_t b = 0; b < block_count; ++b) {
+            const std::int32_t first = particle_offsets[b], last = particle_offsets[b + 1];
+            for (std::int32_t p = first; p < last; ++p) {
+                force_out[p] = Vec2{};
+                moment_out[p] = 0.0;
+            }
+            for (std::int64_t k = record_offsets[b]; k < record_offsets[b + 1]; ++k) {
+                DashpotLink* link = dashpots != nullptr ? dashpots + k : nullptr;
+                const PairOutcome outcome =
+                    evaluate_record(law, record_data[k], position, velocity, spin, radius, link);
+                const PairForce& f = outcome.force;
+                forces[k] = f;
+                const std::int32_t i = record_data[k].i, j = record_data[k].j;
+                force_out[i] -= f.force_on_j;
+                moment_out[i] += f.moment_i;
+                if (j >= first && j < last) {
+                    force_out[j] += f.force_on_j;
+                    moment_out[j] += f.moment_j;
+                }
+                if (outcome.event && events != nullptr)
+                    events->push_back(static_cast<std::int32_t>(k));
+            }
         }
     }
 }

@@ -35,6 +35,7 @@ Simulation::Simulation(Particles particles, Walls walls, MechanicsParameters par
     : particles_(std::move(particles)), walls_(walls), parameters_(parameters) {
     bonded_offsets_.assign(particles_.size() + 1, 0);
     bond_incidence_.build(particles_.size(), bonds_); // no bonds until bond_touching_pairs
+    build_bond_blocks(1);
 }
 
 void Simulation::bond_touching_pairs(double tolerance) {
@@ -52,6 +53,7 @@ void Simulation::bond_touching_pairs(double tolerance) {
     }
     bond_incidence_.build(particles_.size(), bonds_);
     bond_sweep_order_.build(particles_.size(), bonds_);
+    build_bond_blocks(static_cast<std::size_t>(omp_get_max_threads()));
     bond_forces_.assign(bonds_.size(), PairForce{});
     bond_dashpots_.assign(bonds_.size(), DashpotLink{});
     build_bonded_partners();
@@ -352,9 +354,22 @@ void Simulation::compute_bond_forces() {
                           dt_};
     // The pairwise-implicit scheme defers the dashpots to the sweep (null otherwise).
     const bool deferred = parameters_.damping.scheme == DashpotScheme::pairwise_implicit;
-    evaluate_pairs(law, pair_loop_particles(), std::span<Bond>(bonds_), bond_forces_.data(),
-                   deferred ? bond_dashpots_.data() : nullptr, &broken_by_thread_,
-                   parameters_.parallel_min_items);
+    // The per-particle sums are fused into the loop: one block per thread (one block when
+    // the loop runs serially), rebuilt when that number changes.
+    const std::size_t blocks =
+        static_cast<std::int64_t>(bonds_.size()) >= parameters_.parallel_min_items ? thread_count
+                                                                                   : 1;
+    if (blocks != bond_blocks_requested_)
+        build_bond_blocks(blocks);
+    evaluate_pairs_scattered(
+        law, pair_loop_particles(), std::span<Bond>(bonds_), bond_forces_.data(),
+        deferred ? bond_dashpots_.data() : nullptr, &broken_by_thread_, bond_blocks_,
+        {particles_.force.data(), particles_.moment.data()}, parameters_.parallel_min_items);
+}
+
+void Simulation::build_bond_blocks(std::size_t blocks) {
+    bond_blocks_.build(particles_.size(), bonds_, bond_incidence_, blocks);
+    bond_blocks_requested_ = blocks;
 }
 
 void Simulation::compute_contact_forces() {
@@ -390,6 +405,12 @@ void Simulation::compute_wall_forces() {
 }
 
 void Simulation::gather_forces() {
+    // The bond loop has set every particle's force and moment to its bonds' sum, in the
+    // Incidence table's order, but for the halo particles of its blocks
+    // (mechanics/scatter_blocks.hpp): those are summed here from the table, then every
+    // particle adds its contacts in the table's order, then the wall contacts in list
+    // order. Each particle's sum is thus, term by term, bonds as j, bonds as i, contacts
+    // as j, contacts as i, wall contacts, whatever the number of threads.
     const auto n = static_cast<std::int64_t>(particles_.size());
     // Restrict pointers, as in compute_bond_forces: the sums written alias no table.
     Vec2* __restrict force_out = particles_.force.data();
@@ -398,30 +419,35 @@ void Simulation::gather_forces() {
     const Incidence& contact_table = contact_incidence_;
     const PairForce* __restrict bond_forces = bond_forces_.data();
     const PairForce* __restrict contact_forces = contact_forces_.data();
-#pragma omp parallel for schedule(static) if (n >= parameters_.parallel_min_items)
-    for (std::int64_t p = 0; p < n; ++p) {
-        Vec2 force{};
-        double moment = 0.0;
-        const auto add = [&](const Incidence& table, const PairForce* forces) {
-            const std::int32_t* __restrict entries = table.entries.data();
-            const std::int32_t begin = table.offsets[static_cast<std::size_t>(p)];
-            const std::int32_t middle = table.split[static_cast<std::size_t>(p)];
-            const std::int32_t end = table.offsets[static_cast<std::size_t>(p) + 1];
-            for (std::int32_t q = begin; q < middle; ++q) { // p is j
-                const PairForce& f = forces[entries[q]];
-                force += f.force_on_j;
-                moment += f.moment_j;
+    const ScatterBlocks& blocks = bond_blocks_;
+    const auto block_count = static_cast<std::int64_t>(blocks.block_count());
+    const std::int32_t* __restrict contact_offsets = contact_table.offsets.data();
+    const bool any_contacts = !contacts_.empty();
+#pragma omp parallel if (n >= parameters_.parallel_min_items)
+    {
+#pragma omp for schedule(static)
+        for (std::int64_t b = 0; b < block_count; ++b)
+            for (const std::int32_t q : blocks.halo_of(static_cast<std::size_t>(b))) {
+                Vec2 force{};
+                double moment = 0.0;
+                add_incident_forces(bond_table, bond_forces, static_cast<std::size_t>(q), force,
+                                    moment);
+                force_out[q] = force;
+                moment_out[q] = moment;
             }
-            for (std::int32_t q = middle; q < end; ++q) { // p is i
-                const PairForce& f = forces[entries[q]];
-                force -= f.force_on_j;
-                moment += f.moment_i;
+        if (any_contacts) {
+#pragma omp for schedule(static)
+            for (std::int64_t p = 0; p < n; ++p) {
+                if (contact_offsets[p] == contact_offsets[p + 1])
+                    continue;
+                Vec2 force = force_out[p];
+                double moment = moment_out[p];
+                add_incident_forces(contact_table, contact_forces, static_cast<std::size_t>(p),
+                                    force, moment);
+                force_out[p] = force;
+                moment_out[p] = moment;
             }
-        };
-        add(bond_table, bond_forces);
-        add(contact_table, contact_forces);
-        force_out[p] = force;
-        moment_out[p] = moment;
+        }
     }
     Particles& P = particles_;
     // Wall contacts are few (the specimen's perimeter): add them in list order.

@@ -7,6 +7,7 @@
 #include "mechanics/neighbour_grid.hpp"
 #include "mechanics/pair_force.hpp"
 #include "mechanics/pair_loop.hpp"
+#include "mechanics/scatter_blocks.hpp"
 #include "mechanics/servo.hpp"
 #include "mechanics/stable_time_step.hpp"
 #include "model/bonds.hpp"
@@ -164,6 +165,8 @@ class Simulation {
     void rebuild_neighbours();
     void build_bonded_partners();
     void update_integration_gains();
+    // The fused bond loop's blocks for `blocks` threads (mechanics/scatter_blocks.hpp).
+    void build_bond_blocks(std::size_t blocks);
 
     Particles particles_;
     Walls walls_;
@@ -187,6 +190,9 @@ class Simulation {
     std::vector<DashpotLink> wall_dashpots_;
     SweepOrder bond_sweep_order_;
     Incidence bond_incidence_;
+    // The bond loop's particle blocks, and the thread count they were cut for.
+    ScatterBlocks bond_blocks_;
+    std::size_t bond_blocks_requested_ = 0;
     Incidence contact_incidence_;
     // Sorted bonded partners of every particle (CSR): such pairs never become contacts.
     std::vector<std::int32_t> bonded_offsets_;

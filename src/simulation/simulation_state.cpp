@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fmt/format.h>
+#include <omp.h>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -151,6 +152,7 @@ void Simulation::restore(const SimulationState& s, const FluidParameters* fluid)
     const std::size_t n = particles_.size();
     bond_incidence_.build(n, bonds_);
     bond_sweep_order_.build(n, bonds_);
+    build_bond_blocks(static_cast<std::size_t>(omp_get_max_threads()));
     bond_dashpots_.assign(bonds_.size(), DashpotLink{});
     contact_dashpots_.assign(contacts_.size(), DashpotLink{});
     wall_dashpots_.assign(wall_contacts_.size(), DashpotLink{});
