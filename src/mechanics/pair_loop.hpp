@@ -104,16 +104,20 @@ void evaluate_pairs(const Law& law, const PairLoopParticles& particles,
     }
 }
 
-// Where the fused loop adds its forces: each particle's force and moment.
+// Where the fused loop adds its forces: each particle's force and moment, and whether
+// the loop first sets its particles' sums to zero (the bonds, the first terms) or adds
+// onto what they hold (the contacts, after the bonds).
 struct PairLoopSums {
     Vec2* __restrict force;
     double* __restrict moment;
+    bool from_zero = true;
 };
 
 // The loop above with the per-particle sums fused in (mechanics/scatter_blocks.hpp):
 // it still writes forces[k] (outputs, the dashpot sweep and the fluid read them), and
 // over the blocks, one thread per block, each block's records in order, it sets its
-// particles' sums to zero and then adds every record's forces to those of its two
+// particles' sums to zero (sums.from_zero) and then adds every record's forces to those
+// of its two
 // particles that are the block's own (i always is: ScatterBlocks cuts the records by
 // i): -force_on_j and moment_i to i, force_on_j and moment_j to j, the gather's terms.
 // Every particle not in the blocks' halo then holds the gather's sum of its records bit
@@ -146,10 +150,11 @@ void evaluate_pairs_scattered(const Law& law, const PairLoopParticles& particles
 #pragma omp for schedule(static)
         for (std::int64_t b = 0; b < block_count; ++b) {
             const std::int32_t first = particle_offsets[b], last = particle_offsets[b + 1];
-            for (std::int32_t p = first; p < last; ++p) {
-                force_out[p] = Vec2{};
-                moment_out[p] = 0.0;
-            }
+            if (sums.from_zero)
+                for (std::int32_t p = first; p < last; ++p) {
+                    force_out[p] = Vec2{};
+                    moment_out[p] = 0.0;
+                }
             for (std::int64_t k = record_offsets[b]; k < record_offsets[b + 1]; ++k) {
                 DashpotLink* link = dashpots != nullptr ? dashpots + k : nullptr;
                 const PairOutcome outcome =

@@ -81,6 +81,7 @@ void ScatterBlocks::build(std::size_t particle_count, const Records& records,
     }
     halo_offsets.assign(blocks + 1, 0);
     halo.clear();
+    halo.reserve(particle_count); // at most every particle: no allocation after the first
     for (std::size_t b = 0; b < blocks; ++b) {
         const std::int32_t lo = record_offsets[b], hi = record_offsets[b + 1];
         for (std::int32_t p = particle_offsets[b]; p < particle_offsets[b + 1]; ++p) {

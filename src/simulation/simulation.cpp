@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <omp.h>
 #include <span>
 #include <stdexcept>
@@ -35,7 +36,9 @@ Simulation::Simulation(Particles particles, Walls walls, MechanicsParameters par
     : particles_(std::move(particles)), walls_(walls), parameters_(parameters) {
     bonded_offsets_.assign(particles_.size() + 1, 0);
     bond_incidence_.build(particles_.size(), bonds_); // no bonds until bond_touching_pairs
+    contact_incidence_.build(particles_.size(), contacts_);
     build_bond_blocks(1);
+    build_contact_blocks(1);
 }
 
 void Simulation::bond_touching_pairs(double tolerance) {
@@ -245,6 +248,7 @@ void Simulation::rebuild_neighbours() {
         contacts_.push_back(c);
     }
     contact_incidence_.build(n, contacts_);
+    build_contact_blocks(static_cast<std::size_t>(omp_get_max_threads()));
     contact_forces_.resize(contacts_.size());
     contact_dashpots_.resize(contacts_.size());
 
@@ -355,29 +359,50 @@ void Simulation::compute_bond_forces() {
     // The pairwise-implicit scheme defers the dashpots to the sweep (null otherwise).
     const bool deferred = parameters_.damping.scheme == DashpotScheme::pairwise_implicit;
     // The per-particle sums are fused into the loop: one block per thread (one block when
-    // the loop runs serially), rebuilt when that number changes.
-    const std::size_t blocks =
-        static_cast<std::int64_t>(bonds_.size()) >= parameters_.parallel_min_items ? thread_count
-                                                                                   : 1;
-    if (blocks != bond_blocks_requested_)
-        build_bond_blocks(blocks);
+    // the loop runs serially), cut again when the thread count changes.
+    if (thread_count != bond_blocks_threads_)
+        build_bond_blocks(thread_count);
     evaluate_pairs_scattered(
         law, pair_loop_particles(), std::span<Bond>(bonds_), bond_forces_.data(),
         deferred ? bond_dashpots_.data() : nullptr, &broken_by_thread_, bond_blocks_,
         {particles_.force.data(), particles_.moment.data()}, parameters_.parallel_min_items);
 }
 
-void Simulation::build_bond_blocks(std::size_t blocks) {
+void Simulation::build_bond_blocks(std::size_t threads) {
+    const std::size_t blocks =
+        static_cast<std::int64_t>(bonds_.size()) >= parameters_.parallel_min_items ? threads : 1;
     bond_blocks_.build(particles_.size(), bonds_, bond_incidence_, blocks);
-    bond_blocks_requested_ = blocks;
+    bond_blocks_threads_ = threads;
+    build_gather_halo();
 }
 
 void Simulation::compute_contact_forces() {
     const ContactPairLaw law{parameters_.rock.friction, dt_};
     const bool deferred = parameters_.damping.scheme == DashpotScheme::pairwise_implicit;
-    evaluate_pairs(law, pair_loop_particles(), std::span<Contact>(contacts_),
-                   contact_forces_.data(), deferred ? contact_dashpots_.data() : nullptr, nullptr,
-                   parameters_.parallel_min_items);
+    // Added onto the bond loop's sums, in blocks of their own (cut with the list).
+    const auto thread_count = static_cast<std::size_t>(omp_get_max_threads());
+    if (thread_count != contact_blocks_threads_)
+        build_contact_blocks(thread_count);
+    evaluate_pairs_scattered(
+        law, pair_loop_particles(), std::span<Contact>(contacts_), contact_forces_.data(),
+        deferred ? contact_dashpots_.data() : nullptr, nullptr, contact_blocks_,
+        {particles_.force.data(), particles_.moment.data(), false}, parameters_.parallel_min_items);
+}
+
+void Simulation::build_contact_blocks(std::size_t threads) {
+    const std::size_t blocks =
+        static_cast<std::int64_t>(contacts_.size()) >= parameters_.parallel_min_items ? threads : 1;
+    contact_blocks_.build(particles_.size(), contacts_, contact_incidence_, blocks);
+    contact_blocks_threads_ = threads;
+    build_gather_halo();
+}
+
+void Simulation::build_gather_halo() {
+    // Every particle that either loop may have summed incompletely or out of order.
+    gather_halo_.reserve(particles_.size());
+    gather_halo_.clear();
+    std::set_union(bond_blocks_.halo.begin(), bond_blocks_.halo.end(), contact_blocks_.halo.begin(),
+                   contact_blocks_.halo.end(), std::back_inserter(gather_halo_));
 }
 
 void Simulation::compute_wall_forces() {
@@ -405,49 +430,30 @@ void Simulation::compute_wall_forces() {
 }
 
 void Simulation::gather_forces() {
-    // The bond loop has set every particle's force and moment to its bonds' sum, in the
-    // Incidence table's order, but for the halo particles of its blocks
-    // (mechanics/scatter_blocks.hpp): those are summed here from the table, then every
-    // particle adds its contacts in the table's order, then the wall contacts in list
+    // The bond loop has set every particle's force and moment to its bonds' sum and the
+    // contact loop has added its contacts, each in the Incidence table's order, but for
+    // the halo particles of their blocks (mechanics/scatter_blocks.hpp): those are
+    // summed here in full from the tables; then the wall contacts are added in list
     // order. Each particle's sum is thus, term by term, bonds as j, bonds as i, contacts
     // as j, contacts as i, wall contacts, whatever the number of threads.
-    const auto n = static_cast<std::int64_t>(particles_.size());
+    const auto halo_count = static_cast<std::int64_t>(gather_halo_.size());
     // Restrict pointers, as in compute_bond_forces: the sums written alias no table.
     Vec2* __restrict force_out = particles_.force.data();
     double* __restrict moment_out = particles_.moment.data();
+    const std::int32_t* __restrict halo = gather_halo_.data();
     const Incidence& bond_table = bond_incidence_;
     const Incidence& contact_table = contact_incidence_;
     const PairForce* __restrict bond_forces = bond_forces_.data();
     const PairForce* __restrict contact_forces = contact_forces_.data();
-    const ScatterBlocks& blocks = bond_blocks_;
-    const auto block_count = static_cast<std::int64_t>(blocks.block_count());
-    const std::int32_t* __restrict contact_offsets = contact_table.offsets.data();
-    const bool any_contacts = !contacts_.empty();
-#pragma omp parallel if (n >= parameters_.parallel_min_items)
-    {
-#pragma omp for schedule(static)
-        for (std::int64_t b = 0; b < block_count; ++b)
-            for (const std::int32_t q : blocks.halo_of(static_cast<std::size_t>(b))) {
-                Vec2 force{};
-                double moment = 0.0;
-                add_incident_forces(bond_table, bond_forces, static_cast<std::size_t>(q), force,
-                                    moment);
-                force_out[q] = force;
-                moment_out[q] = moment;
-            }
-        if (any_contacts) {
-#pragma omp for schedule(static)
-            for (std::int64_t p = 0; p < n; ++p) {
-                if (contact_offsets[p] == contact_offsets[p + 1])
-                    continue;
-                Vec2 force = force_out[p];
-                double moment = moment_out[p];
-                add_incident_forces(contact_table, contact_forces, static_cast<std::size_t>(p),
-                                    force, moment);
-                force_out[p] = force;
-                moment_out[p] = moment;
-            }
-        }
+#pragma omp parallel for schedule(static) if (halo_count >= parameters_.parallel_min_items)
+    for (std::int64_t q = 0; q < halo_count; ++q) {
+        const auto p = static_cast<std::size_t>(halo[q]);
+        Vec2 force{};
+        double moment = 0.0;
+        add_incident_forces(bond_table, bond_forces, p, force, moment);
+        add_incident_forces(contact_table, contact_forces, p, force, moment);
+        force_out[p] = force;
+        moment_out[p] = moment;
     }
     Particles& P = particles_;
     // Wall contacts are few (the specimen's perimeter): add them in list order.

@@ -165,8 +165,12 @@ class Simulation {
     void rebuild_neighbours();
     void build_bonded_partners();
     void update_integration_gains();
-    // The fused bond loop's blocks for `blocks` threads (mechanics/scatter_blocks.hpp).
-    void build_bond_blocks(std::size_t blocks);
+    // The fused bond and contact loops' blocks (mechanics/scatter_blocks.hpp) for
+    // `threads` threads (one block when the list is below parallel_min_items), and the
+    // union of their halos.
+    void build_bond_blocks(std::size_t threads);
+    void build_contact_blocks(std::size_t threads);
+    void build_gather_halo();
 
     Particles particles_;
     Walls walls_;
@@ -190,9 +194,13 @@ class Simulation {
     std::vector<DashpotLink> wall_dashpots_;
     SweepOrder bond_sweep_order_;
     Incidence bond_incidence_;
-    // The bond loop's particle blocks, and the thread count they were cut for.
+    // The bond and contact loops' particle blocks, what they were cut for, and the
+    // particles the gather sums in full (either loop's halo, increasing).
     ScatterBlocks bond_blocks_;
-    std::size_t bond_blocks_requested_ = 0;
+    std::size_t bond_blocks_threads_ = 0;
+    ScatterBlocks contact_blocks_;
+    std::size_t contact_blocks_threads_ = 0;
+    std::vector<std::int32_t> gather_halo_;
     Incidence contact_incidence_;
     // Sorted bonded partners of every particle (CSR): such pairs never become contacts.
     std::vector<std::int32_t> bonded_offsets_;

@@ -157,6 +157,7 @@ void Simulation::restore(const SimulationState& s, const FluidParameters* fluid)
     contact_dashpots_.assign(contacts_.size(), DashpotLink{});
     wall_dashpots_.assign(wall_contacts_.size(), DashpotLink{});
     contact_incidence_.build(n, contacts_);
+    build_contact_blocks(static_cast<std::size_t>(omp_get_max_threads()));
     build_bonded_partners();
     fluid_ = std::move(restored_fluid);
 }

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <gtest/gtest.h>
+#include <iterator>
 #include <omp.h>
 #include <random>
 #include <vector>
@@ -233,4 +234,75 @@ TEST(ScatterBlocks, UnsortedRecordsStillGiveTheGathersBits) {
     const Sums got = fused(s, 2, 2);
     EXPECT_EQ(differences(expected, got), 0);
     EXPECT_EQ(got.events, expected.events);
+}
+
+TEST(ScatterBlocks, ContactsAddedOntoTheBondSumsGiveTheGathersBits) {
+    // The engine's order: the bond loop from zero, then the contact loop onto its sums,
+    // each cut into its own blocks, then the union of both halos summed in full (bonds,
+    // then contacts, from the tables). Against the full gather of bonds then contacts.
+    const RestoreThreads restore;
+    const System bonds = make_system(1500, 31, 11);
+    // A second list over the same particles: near pairs with other stiffnesses, a stretch
+    // of the list removed.
+    System contacts = make_system(1500, 31, 12);
+    contacts.position = bonds.position;
+    contacts.velocity = bonds.velocity;
+    contacts.spin = bonds.spin;
+    contacts.radius = bonds.radius;
+    contacts.records.erase(contacts.records.begin() + 1000, contacts.records.begin() + 2500);
+    const std::size_t n = bonds.position.size();
+    Incidence bond_table, contact_table;
+    bond_table.build(n, bonds.records);
+    contact_table.build(n, contacts.records);
+
+    const Sums bond_reference = reference(bonds);
+    const Sums contact_reference = reference(contacts);
+    std::vector<Vec2> expected_force(n);
+    std::vector<double> expected_moment(n);
+    for (std::size_t p = 0; p < n; ++p) {
+        Vec2 force{};
+        double moment = 0.0;
+        add_incident_forces(bond_table, bond_reference.pair_forces.data(), p, force, moment);
+        add_incident_forces(contact_table, contact_reference.pair_forces.data(), p, force, moment);
+        expected_force[p] = force;
+        expected_moment[p] = moment;
+    }
+
+    for (const std::size_t blocks : {1u, 2u, 3u})
+        for (const int threads : {1, 2}) {
+            SCOPED_TRACE(testing::Message() << blocks << " blocks, " << threads << " threads");
+            System b = bonds, c = contacts;
+            ScatterBlocks bond_cut, contact_cut;
+            bond_cut.build(n, b.records, bond_table, blocks);
+            contact_cut.build(n, c.records, contact_table, blocks + 1);
+            std::vector<Vec2> force(n, Vec2{7.0, 7.0});
+            std::vector<double> moment(n, 7.0);
+            std::vector<PairForce> bond_forces(b.records.size()), contact_forces(c.records.size());
+            std::vector<std::vector<std::int32_t>> events(static_cast<std::size_t>(threads));
+            omp_set_num_threads(threads);
+            evaluate_pairs_scattered(TestLaw{}, view(b), std::span<Record>(b.records),
+                                     bond_forces.data(), nullptr, &events, bond_cut,
+                                     {force.data(), moment.data(), true}, 1);
+            evaluate_pairs_scattered(TestLaw{}, view(c), std::span<Record>(c.records),
+                                     contact_forces.data(), nullptr, nullptr, contact_cut,
+                                     {force.data(), moment.data(), false}, 1);
+            std::vector<std::int32_t> halo;
+            std::set_union(bond_cut.halo.begin(), bond_cut.halo.end(), contact_cut.halo.begin(),
+                           contact_cut.halo.end(), std::back_inserter(halo));
+            for (const std::int32_t q : halo) {
+                const auto p = static_cast<std::size_t>(q);
+                Vec2 f{};
+                double m = 0.0;
+                add_incident_forces(bond_table, bond_forces.data(), p, f, m);
+                add_incident_forces(contact_table, contact_forces.data(), p, f, m);
+                force[p] = f;
+                moment[p] = m;
+            }
+            int count = 0;
+            for (std::size_t p = 0; p < n; ++p)
+                count += !same_bits(force[p].x, expected_force[p].x) +
+                         !same_bits(force[p].y, expected_force[p].y) +
+                         !same_bits(moment[p], expected_moment[p]);
+            EXPECT_EQ(count, 0);
+        }
 }
