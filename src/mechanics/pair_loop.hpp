@@ -73,7 +73,8 @@ inline PairOutcome evaluate_record(const Law& law, typename Law::Record& record,
 // to (*events_by_thread)[thread] (one list per OpenMP thread, sized by the caller; null
 // for a law that reports none), each thread's in record order over its static chunk, so
 // the engine can merge them in a fixed order. Records are independent, so the results
-// do not depend on the threads.
+// do not depend on the threads. The engine runs the fused loop below; this one, with the
+// gather through the Incidence table, is its reference (tests/unit/test_scatter_blocks).
 template <class Law>
 void evaluate_pairs(const Law& law, const PairLoopParticles& particles,
                     std::span<typename Law::Record> records, PairForce* __restrict forces,
