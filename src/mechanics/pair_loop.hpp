@@ -118,9 +118,9 @@ struct PairLoopSums {
 // it still writes forces[k] (outputs, the dashpot sweep and the fluid read them), and
 // over the blocks, one thread per block, each block's records in order, it sets its
 // particles' sums to zero (sums.from_zero) and then adds every record's forces to those
-// of its two
-// particles that are the block's own (i always is: ScatterBlocks cuts the records by
-// i): -force_on_j and moment_i to i, force_on_j and moment_j to j, the gather's terms.
+// of its two particles that are the block's own (i always is: ScatterBlocks cuts the
+// records by i): -force_on_j and moment_i to i, force_on_j and moment_j to j, the
+// gather's terms.
 // Every particle not in the blocks' halo then holds the gather's sum of its records bit
 // for bit; the caller sums the halo particles again (through the Incidence table).
 // Events are appended as above; a thread's blocks are consecutive, so its events are.
