@@ -59,7 +59,7 @@ class CaseAsData(unittest.TestCase):
         with self.assertRaises(hfdem.InputError) as caught:
             hfdem.load_case(TINY, overrides={"fluid.viscosity_pa_s": -1.0})
         message = str(caught.exception)
-        self.assertIn("key 'fluid.viscosity_pa_s': got -1, expected value > 0", message)
+        self.assertIn("key 'fluid.viscosity_pa_s': got -1, expected 1e-6 <= value <= 1e6", message)
         with self.assertRaises(hfdem.InputError) as caught:
             hfdem.load_case(TINY, overrides={"fluid.viscosty_pa_s": 0.1})
         self.assertIn("did you mean 'viscosity_pa_s'", str(caught.exception))
@@ -147,8 +147,9 @@ class BuiltSpecimen(unittest.TestCase):
         sim.step(200)
         self.assertEqual(sim.step_count, 200)
         self.assertAlmostEqual(sim.time_s, 200 * sim.time_step_s, delta=1e-9 * sim.time_s)
-        # The view taken before the steps shows the moved particles: no copy.
-        self.assertGreater(float(abs(positions - before).max()), 0.0)
+        # An unloaded specimen at rest stays at rest (to round-off: its bonds were made at
+        # the packing's distances).
+        self.assertLess(float(abs(positions - before).max()), 1e-15)
         self.assertEqual(sim.cracks(), [])
         # The fluid on, the borehole pumped: its pressure rises, the domains' saturations
         # stay in [0, 1] and the borehole is the one saturated domain at first.
@@ -157,8 +158,12 @@ class BuiltSpecimen(unittest.TestCase):
         fluid = hfdem.Simulation(case)
         fluid.enable_fluid(injection_rate_m3_s=1e-4)
         self.assertEqual(fluid.borehole_pressure_pa, 0.0)
+        fluid_positions = fluid.positions
+        fluid_before = fluid_positions.copy()
         fluid.step(50)
         self.assertGreater(fluid.borehole_pressure_pa, 0.0)
+        # The view taken before the steps shows the particles the pressure moved: no copy.
+        self.assertGreater(float(abs(fluid_positions - fluid_before).max()), 1e-12)
         pressures, saturations = fluid.domain_pressures(), fluid.domain_saturations()
         self.assertEqual(len(pressures), len(saturations))
         self.assertTrue(((saturations >= 0) & (saturations <= 1)).all())
