@@ -66,45 +66,6 @@ inline PairOutcome evaluate_record(const Law& law, typename Law::Record& record,
     return law.evaluate(record, kin, radius[i], radius[j], link);
 }
 
-// For every record k the loop forms the relative kinematics of its particles (spec
-// section 1), writes the law's forces to forces[k] and, when `dashpots` is not null (the
-// pairwise-implicit scheme), lets the law write its deferred dashpots to dashpots[k]
-// (cleared for a separated pair). Records whose evaluation reports an event are appended
-// to (*events_by_thread)[thread] (one list per OpenMP thread, sized by the caller; null
-// for a law that reports none), each thread's in record order over its static chunk, so
-// the engine can merge them in a fixed order. Records are independent, so the results
-// do not depend on the threads. The engine runs the fused loop below; this one, with the
-// gather through the Incidence table, is its reference (tests/unit/test_scatter_blocks).
-template <class Law>
-void evaluate_pairs(const Law& law, const PairLoopParticles& particles,
-                    std::span<typename Law::Record> records, PairForce* __restrict forces,
-                    DashpotLink* __restrict dashpots,
-                    std::vector<std::vector<std::int32_t>>* events_by_thread,
-                    std::int64_t parallel_min_items) {
-    const auto count = static_cast<std::int64_t>(records.size());
-    typename Law::Record* __restrict record_data = records.data();
-    const Vec2* __restrict position = particles.position;
-    const Vec2* __restrict velocity = particles.velocity;
-    const double* __restrict spin = particles.spin;
-    const double* __restrict radius = particles.radius;
-#pragma omp parallel if (count >= parallel_min_items)
-    {
-        std::vector<std::int32_t>* events =
-            events_by_thread != nullptr
-                ? &(*events_by_thread)[static_cast<std::size_t>(omp_get_thread_num())]
-                : nullptr;
-#pragma omp for schedule(static)
-        for (std::int64_t k = 0; k < count; ++k) {
-            DashpotLink* link = dashpots != nullptr ? dashpots + k : nullptr;
-            const PairOutcome outcome =
-                evaluate_record(law, record_data[k], position, velocity, spin, radius, link);
-            forces[k] = outcome.force;
-            if (outcome.event && events != nullptr)
-                events->push_back(static_cast<std::int32_t>(k));
-        }
-    }
-}
-
 // Where the fused loop adds its forces: each particle's force and moment, and whether
 // the loop first sets its particles' sums to zero (the bonds, the first terms) or adds
 // onto what they hold (the contacts, after the bonds).
@@ -114,16 +75,22 @@ struct PairLoopSums {
     bool from_zero = true;
 };
 
-// The loop above with the per-particle sums fused in (mechanics/scatter_blocks.hpp):
-// it still writes forces[k] (outputs, the dashpot sweep and the fluid read them), and
-// over the blocks, one thread per block, each block's records in order, it sets its
+// The pair loop, with the per-particle sums fused in (mechanics/scatter_blocks.hpp). For
+// every record k it forms the relative kinematics of its particles (spec section 1),
+// writes the law's forces to forces[k] (outputs, the dashpot sweep and the fluid read
+// them) and, when `dashpots` is not null (the pairwise-implicit scheme), lets the law
+// write its deferred dashpots to dashpots[k] (cleared for a separated pair). Over the
+// blocks, one thread per block, each block's records in order, it sets its
 // particles' sums to zero (sums.from_zero) and then adds every record's forces to those
 // of its two particles that are the block's own (i always is: ScatterBlocks cuts the
 // records by i): -force_on_j and moment_i to i, force_on_j and moment_j to j, the
 // gather's terms.
 // Every particle not in the blocks' halo then holds the gather's sum of its records bit
 // for bit; the caller sums the halo particles again (through the Incidence table).
-// Events are appended as above; a thread's blocks are consecutive, so its events are.
+// Records whose evaluation reports an event are appended to (*events_by_thread)[thread]
+// (one list per OpenMP thread, sized by the caller; null for a law that reports none);
+// a thread's blocks are consecutive, so its events are in record order, and the engine
+// merges the lists in a fixed order. Nothing depends on the number of threads.
 template <class Law>
 void evaluate_pairs_scattered(const Law& law, const PairLoopParticles& particles,
                               std::span<typename Law::Record> records, PairForce* __restrict forces,

@@ -20,6 +20,46 @@ using namespace hfdem;
 
 namespace {
 
+// For every record k the loop forms the relative kinematics of its particles (spec
+// section 1), writes the law's forces to forces[k] and, when `dashpots` is not null (the
+// pairwise-implicit scheme), lets the law write its deferred dashpots to dashpots[k]
+// (cleared for a separated pair). Records whose evaluation reports an event are appended
+// to (*events_by_thread)[thread] (one list per OpenMP thread, sized by the caller; null
+// for a law that reports none), each thread's in record order over its static chunk, so
+// the engine can merge them in a fixed order. Records are independent, so the results
+// do not depend on the threads. The engine ran this loop, then a gather through the
+// Incidence table, before the fused one (mechanics/pair_loop.hpp): here it is the
+// reference the fused loop must reproduce bit for bit.
+template <class Law>
+void evaluate_pairs(const Law& law, const PairLoopParticles& particles,
+                    std::span<typename Law::Record> records, PairForce* __restrict forces,
+                    DashpotLink* __restrict dashpots,
+                    std::vector<std::vector<std::int32_t>>* events_by_thread,
+                    std::int64_t parallel_min_items) {
+    const auto count = static_cast<std::int64_t>(records.size());
+    typename Law::Record* __restrict record_data = records.data();
+    const Vec2* __restrict position = particles.position;
+    const Vec2* __restrict velocity = particles.velocity;
+    const double* __restrict spin = particles.spin;
+    const double* __restrict radius = particles.radius;
+#pragma omp parallel if (count >= parallel_min_items)
+    {
+        std::vector<std::int32_t>* events =
+            events_by_thread != nullptr
+                ? &(*events_by_thread)[static_cast<std::size_t>(omp_get_thread_num())]
+                : nullptr;
+#pragma omp for schedule(static)
+        for (std::int64_t k = 0; k < count; ++k) {
+            DashpotLink* link = dashpots != nullptr ? dashpots + k : nullptr;
+            const PairOutcome outcome =
+                evaluate_record(law, record_data[k], position, velocity, spin, radius, link);
+            forces[k] = outcome.force;
+            if (outcome.event && events != nullptr)
+                events->push_back(static_cast<std::int32_t>(k));
+        }
+    }
+}
+
 struct Record {
     std::int32_t i;
     std::int32_t j;
