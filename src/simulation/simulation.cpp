@@ -529,8 +529,8 @@ void Simulation::integrate_with_dashpot_sweep() {
     // One pass over the pairs, its kind a template argument so that the pair update
     // inlines: over the whole step, or one of the symmetric sweep's two halves (each pass
     // adds its forces, impulse / dt, to the step's dashpot forces).
-    const auto pass = [&]<DashpotPass Pass>(std::integral_constant<DashpotPass, Pass>,
-                                            bool reverse) {
+    const auto pass = [&]<DashpotPass Pass>(std::integral_constant<DashpotPass, Pass>) {
+        constexpr bool reverse = Pass == DashpotPass::second_half; // the palindrome's half
         const auto apply_pair = [&](std::int32_t a, std::int32_t b, DashpotLink& link,
                                     PairForce& out) {
             if (link.normal_damping == 0.0 && link.shear_damping == 0.0)
@@ -560,7 +560,7 @@ void Simulation::integrate_with_dashpot_sweep() {
         };
         const auto sweep_block = [&](std::int32_t block) {
             const std::int32_t begin = sweep.block_begin(block), end = sweep.block_end(block);
-            if (reverse) {
+            if constexpr (reverse) {
                 for (std::int32_t q = end; q-- > begin;)
                     apply_pair(order[q].i, order[q].j, bond_links[order[q].pair],
                                bond_forces[order[q].pair]);
@@ -583,7 +583,7 @@ void Simulation::integrate_with_dashpot_sweep() {
         const auto sweep_serial = [&] {
 #pragma omp single
             {
-                if (reverse) {
+                if constexpr (reverse) {
                     for (std::size_t k = wall_contacts_.size(); k-- > 0;)
                         apply_wall(k);
                     for (std::size_t k = contacts_.size(); k-- > 0;)
@@ -602,7 +602,7 @@ void Simulation::integrate_with_dashpot_sweep() {
                 }
             }
         };
-        if (reverse) {
+        if constexpr (reverse) {
             sweep_serial();
             for (std::size_t c = colours; c-- > 0;)
                 sweep_colour(c);
@@ -621,10 +621,10 @@ void Simulation::integrate_with_dashpot_sweep() {
             spin[q] += gain_r[q] * moment[q];
         }
         if (symmetric) {
-            pass(std::integral_constant<DashpotPass, DashpotPass::first_half>{}, false);
-            pass(std::integral_constant<DashpotPass, DashpotPass::second_half>{}, true);
+            pass(std::integral_constant<DashpotPass, DashpotPass::first_half>{});
+            pass(std::integral_constant<DashpotPass, DashpotPass::second_half>{});
         } else {
-            pass(std::integral_constant<DashpotPass, DashpotPass::whole_step>{}, false);
+            pass(std::integral_constant<DashpotPass, DashpotPass::whole_step>{});
         }
 #pragma omp for schedule(static) reduction(max : max_drift)
         for (std::int64_t q = 0; q < n; ++q) {
