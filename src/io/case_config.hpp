@@ -37,7 +37,7 @@ struct TimeConfig {
     double safety_factor = 0.8;      // applied to the automatic stable step
     std::optional<double> time_step; // s; user override, must be <= the stable step
     double density_scaling = 1.0;    // mass scaling factor (quasi-static tests only)
-    TimeStepEstimate step_estimate = TimeStepEstimate::row_sum; // how the stable step is found
+    TimeStepEstimate step_estimate = TimeStepEstimate::automatic; // how the stable step is found
 };
 
 struct OutputConfig {

@@ -1,5 +1,7 @@
 #include "io/case_schema.hpp"
 
+#include "core/enum_names.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -389,19 +391,26 @@ std::vector<ConsistencyRule> make_rules() {
                                       "flow step k times longer is stable only with the "
                                       "implicit scheme"}};
                      }});
-    rules.push_back({{"time.step_estimate", "damping.scheme"},
-                     "`time.step_estimate = \"spectral\"` needs `damping.scheme = "
-                     "\"pairwise_implicit\"` (the other schemes' limits involve the dashpots).",
-                     [](const RuleInput& in) -> std::vector<RuleViolation> {
-                         if (in.config.time.step_estimate != TimeStepEstimate::spectral ||
-                             in.config.damping.scheme == DashpotScheme::pairwise_implicit)
-                             return {};
-                         return {{"time.step_estimate",
-                                  "got \"spectral\" with another damping.scheme, expected "
-                                  "\"row_sum\" or damping.scheme = \"pairwise_implicit\": "
-                                  "the spectral estimate is the springs' undamped limit, which "
-                                  "only the pairwise-implicit dashpots keep"}};
-                     }});
+    rules.push_back(
+        {{"time.step_estimate", "damping.scheme", "damping.sweep"},
+         "`time.step_estimate = \"spectral\"` needs `damping.scheme = "
+         "\"pairwise_implicit\"` with `damping.sweep = \"symmetric\"` (the other "
+         "schemes' limits involve the dashpots, and the forward sweep can be "
+         "unstable below the springs' limit).",
+         [](const RuleInput& in) -> std::vector<RuleViolation> {
+             if (in.config.time.step_estimate != TimeStepEstimate::spectral ||
+                 damping_keeps_springs_limit(in.config.damping))
+                 return {};
+             return {{"time.step_estimate",
+                      "got \"spectral\" with damping.scheme = \"" +
+                          std::string(name_of(dashpot_scheme_names, in.config.damping.scheme)) +
+                          "\" and damping.sweep = \"" +
+                          std::string(name_of(dashpot_sweep_names, in.config.damping.sweep)) +
+                          "\", expected \"auto\" or \"row_sum\", or the "
+                          "pairwise_implicit scheme in the symmetric sweep: the "
+                          "spectral estimate is the springs' undamped limit, which "
+                          "only that damping keeps"}};
+         }});
     rules.push_back({{"specimen.radius_min_mm", "specimen.radius_max_mm"},
                      "`specimen.radius_min_mm < specimen.radius_max_mm`.",
                      [](const RuleInput& in) -> std::vector<RuleViolation> {
@@ -761,7 +770,8 @@ CaseSchema make_schema() {
         "How the automatic stable step is found: row_sum bounds the springs' and dashpots' "
         "eigenvalues by Gershgorin row sums (always safe, 2-3 times below the true limit); "
         "spectral finds the springs' largest eigenvalue by Lanczos iteration (the "
-        "pairwise_implicit dashpot scheme only).",
+        "pairwise_implicit dashpot scheme in the symmetric sweep only, 1.2-1.6 times the "
+        "row-sum step); auto takes spectral where the damping allows it, row_sum otherwise.",
         [](auto& c) -> auto& { return c.time.step_estimate; }));
     k.push_back(real(
         "time.density_scaling", none, {ge(1.0), le(1e8)}, optional_key(),

@@ -31,14 +31,35 @@ struct CouplingStiffness {
 // How the automatic step is estimated ([time] step_estimate,
 // docs/damping-and-time-step.md): row sums (Gershgorin, below: a bound that always
 // holds, 2-3 times below the true limit on packed clusters) or the spectral bound of the
-// springs (spectral_time_step.hpp; the pairwise-implicit scheme only, whose limit is the
-// springs' alone).
+// springs (spectral_time_step.hpp; only for the pairwise-implicit dashpots in the
+// symmetric sweep, whose limit is the springs' alone); automatic: the spectral bound
+// where the damping keeps it, the row sums otherwise.
 enum class TimeStepEstimate {
+    automatic,
     row_sum,
     spectral,
 };
-inline constexpr std::array<std::pair<const char*, TimeStepEstimate>, 2> time_step_estimate_names =
-    {{{"row_sum", TimeStepEstimate::row_sum}, {"spectral", TimeStepEstimate::spectral}}};
+inline constexpr std::array<std::pair<const char*, TimeStepEstimate>, 3> time_step_estimate_names =
+    {{{"auto", TimeStepEstimate::automatic},
+      {"row_sum", TimeStepEstimate::row_sum},
+      {"spectral", TimeStepEstimate::spectral}}};
+
+// Whether the step of this damping is stable up to the springs' own limit, so that the
+// spectral estimate is safe: the pairwise-implicit dashpots in the symmetric sweep
+// (the forward sweep can grow a vibration from about 0.58 of that limit near a free edge).
+inline bool damping_keeps_springs_limit(const DampingParameters& damping) {
+    return damping.scheme == DashpotScheme::pairwise_implicit &&
+           damping.sweep == DashpotSweep::symmetric;
+}
+
+// The estimate a requested one stands for ("auto" resolved).
+inline TimeStepEstimate resolved_time_step_estimate(TimeStepEstimate requested,
+                                                    const DampingParameters& damping) {
+    if (requested != TimeStepEstimate::automatic)
+        return requested;
+    return damping_keeps_springs_limit(damping) ? TimeStepEstimate::spectral
+                                                : TimeStepEstimate::row_sum;
+}
 
 // The semi-implicit scheme's split of one shear dashpot between the translations and
 // the spins (Cauchy-Schwarz, (a + b)^2 <= f_t a^2 + f_r b^2 for 1/f_t + 1/f_r = 1):

@@ -143,11 +143,9 @@ void common_keys(Summary& s, const CaseConfig& config, const Simulation& sim,
     add_specimen_keys(s, config, sim, rec.porosity);
 }
 
-void closing_keys(Summary& s, const Simulation& sim, const HydrofracRecorder& rec,
-                  const RunEnd& end) {
-    s.value("steps", sim.step_count());
-    s.quantity("time_step", sim.time_step(), unit::second);
-    s.quantity("stable_time_step", rec.stable_time_step, unit::second);
+void closing_keys(Summary& s, const CaseConfig& config, const Simulation& sim,
+                  const HydrofracRecorder& rec, const RunEnd& end) {
+    add_time_step_keys(s, config, sim, rec.stable_time_step);
     s.quantity("simulated_time", sim.time(), unit::second);
     s.quantity("wall_time", end.wall_seconds, unit::second);
     s.value("threads", end.threads);
@@ -301,7 +299,7 @@ ScenarioResult hydrofrac_result(const CaseConfig& config, const Simulation& sim,
     s.quantity("fluid_balance_residual", balance.residual, unit::m3);
     s.value("fluid_scheme", fluid_scheme_name(fluid.parameters().solver.scheme));
     s.quantity("viscosity", config.fluid.fluid.viscosity, unit::pa_s);
-    closing_keys(s, sim, rec, end);
+    closing_keys(s, config, sim, rec, end);
     ScenarioResult r = final_state(sim, config, s, end);
     r.timeseries_csv = hydrofrac_timeseries_csv(rec.samples, rec.injection_time);
     r.injection_time = rec.injection_time;
@@ -317,7 +315,7 @@ ScenarioResult confinement_partial_result(const CaseConfig& config, const Simula
     s.quantity("confinement_x", config.confinement.stress_x, unit::mpa);
     s.quantity("confinement_y", config.confinement.stress_y, unit::mpa);
     s.value("confinement_steps", rec.confinement.steps);
-    closing_keys(s, sim, rec, end);
+    closing_keys(s, config, sim, rec, end);
     ScenarioResult r = final_state(sim, config, s, end);
     r.timeseries_csv = hydrofrac_timeseries_csv({}, 0.0);
     return r;

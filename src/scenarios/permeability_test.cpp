@@ -259,9 +259,7 @@ ScenarioResult permeability_result(const CaseConfig& config, Simulation& sim,
     s.value("confinement_steps", rec.confinement.steps);
     s.value("topology_changes", fluid.statistics().topology_changes);
     s.value("floor_hits", fluid.inventory().counters.floor_hits);
-    s.value("steps", sim.step_count());
-    s.quantity("time_step", sim.time_step(), unit::second);
-    s.quantity("stable_time_step", rec.stable_time_step, unit::second);
+    add_time_step_keys(s, config, sim, rec.stable_time_step);
     s.quantity("simulated_time", sim.time(), unit::second);
     s.quantity("fluid_time", fluid.time(), unit::second);
     s.quantity("wall_time", wall_seconds, unit::second);

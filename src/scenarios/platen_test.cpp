@@ -318,9 +318,7 @@ PlatenTestRun run_platen_test(const CaseConfig& config, const RunOptions& option
         (c.mode == CrackMode::tensile ? energy_tensile : energy_shear) += c.energy;
     Summary s;
     add_specimen_keys(s, config, sim, rec.porosity);
-    s.value("steps", sim.step_count());
-    s.quantity("time_step", sim.time_step(), unit::second);
-    s.quantity("stable_time_step", rec.stable_time_step, unit::second);
+    add_time_step_keys(s, config, sim, rec.stable_time_step);
     s.quantity("simulated_time", sim.time(), unit::second);
     s.quantity("wall_time", wall_seconds, unit::second);
     s.value("threads", options.threads);

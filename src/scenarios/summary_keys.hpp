@@ -12,4 +12,9 @@ namespace hfdem {
 void add_specimen_keys(Summary& summary, const CaseConfig& config, const Simulation& simulation,
                        double porosity);
 
+// steps, time_step_s, stable_time_step_s (the set-up's estimate, before the safety
+// factor) and time_step_estimate (how it was found, "auto" resolved).
+void add_time_step_keys(Summary& summary, const CaseConfig& config, const Simulation& simulation,
+                        double stable_time_step);
+
 } // namespace hfdem

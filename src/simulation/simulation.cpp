@@ -109,12 +109,15 @@ double Simulation::stable_time_step() {
             time_step_coupling(w, particles_.radius[static_cast<std::size_t>(w.particle)]));
     stable_time_step_estimate_ =
         hfdem::stable_time_step(particles_, couplings, parameters_.damping.scheme);
-    if (parameters_.step_estimate == TimeStepEstimate::spectral) {
-        // The springs' undamped limit: only the pairwise-implicit dashpots keep it (the
-        // case schema's rule says so to users; this guards the library's other callers).
-        if (parameters_.damping.scheme != DashpotScheme::pairwise_implicit)
-            throw std::invalid_argument(
-                "the spectral step estimate needs the pairwise_implicit dashpot scheme");
+    if (resolved_time_step_estimate(parameters_.step_estimate, parameters_.damping) ==
+        TimeStepEstimate::spectral) {
+        // The springs' undamped limit: only the pairwise-implicit dashpots in the
+        // symmetric sweep keep it (the case schema's rule says so to users; this guards
+        // the library's other callers).
+        if (!damping_keeps_springs_limit(parameters_.damping))
+            throw std::invalid_argument("the spectral step estimate needs the "
+                                        "pairwise_implicit dashpot scheme in the symmetric "
+                                        "sweep");
         stable_time_step_estimate_ =
             spectral_time_step(particles_, couplings, stable_time_step_estimate_);
     }

@@ -33,7 +33,7 @@ struct MechanicsParameters {
     // Loops over fewer items than this run on one thread: below it a parallel region
     // costs more than it saves (and oversubscribed runs spin). Results never depend on it.
     std::int64_t parallel_min_items = 1024;
-    TimeStepEstimate step_estimate = TimeStepEstimate::row_sum; // [time] step_estimate
+    TimeStepEstimate step_estimate = TimeStepEstimate::automatic; // [time] step_estimate
 };
 
 // The stages of one step, in their order (Simulation::step), for the optional timers.

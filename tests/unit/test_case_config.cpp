@@ -437,6 +437,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"ElasticFitLowNotBelowHigh",
                 in_loading + "elastic_fit_low = 0.6\nelastic_fit_high = 0.5\n",
                 "loading.elastic_fit_low", 9, "got 0.6, expected it below elastic_fit_high = 0.5"},
+        // The spectral step is the springs' limit, which the forward sweep does not keep.
+        BadFile{"SpectralStepWithForwardSweep",
+                in_damping + "sweep = \"forward\"\n[time]\nstep_estimate = \"spectral\"\n",
+                "time.step_estimate", 11,
+                "got \"spectral\" with damping.scheme = \"pairwise_implicit\" and damping.sweep = "
+                "\"forward\", expected \"auto\" or \"row_sum\""},
+        BadFile{"SpectralStepWithSemiImplicitDashpots",
+                in_damping + "scheme = \"semi_implicit\"\n[time]\nstep_estimate = \"spectral\"\n",
+                "time.step_estimate", 11,
+                "got \"spectral\" with damping.scheme = \"semi_implicit\""},
         BadFile{"UcsNeedsRectangle", replaced(base_brazilian, "\"brazilian\"", "\"ucs\""),
                 "specimen.outline", 3, "got \"disc\", expected \"rectangle\": scenario \"ucs\""},
         BadFile{"BrazilianNeedsDisc", replaced(base_ucs, "\"ucs\"", "\"brazilian\""),

@@ -26,8 +26,11 @@ using hfdem::test::Outcome;
 using hfdem::test::run_hfdem;
 
 // 24 x 48 mm, r 0.5-1.0 mm (574 particles; its Brazilian disc 24 mm, 223), masses
-// scaled by 100: a UCS test takes a fraction of a second. The rock keys are the start
-// of the calibration (model A's).
+// scaled by 25: a UCS test takes a fraction of a second. The rock keys are the start
+// of the calibration (model A's). At a scaling of 100 the small disc is loaded
+// dynamically (sigma_t 15.3 MPa against 10.8 at 25, the parameters of the round trip
+// below), its strength then hardly depends on sigma_c, and the round trip finds another
+// parameter set that meets the targets (sigma_c 2.4 times the known one).
 const std::string small_ucs_case = R"(scenario = "ucs"
 [specimen]
 outline = "rectangle"
@@ -41,7 +44,7 @@ stiffness_ratio = 0.55
 tensile_strength_mpa = 15.8
 shear_strength_mpa = 157.5
 [time]
-density_scaling = 100.0
+density_scaling = 25.0
 [loading]
 strain_rate_per_s = 3.0
 [output]

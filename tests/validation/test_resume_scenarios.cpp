@@ -56,11 +56,11 @@ namespace {
 // periodic checkpoints of an uninterrupted run fall on multiples of 1200.
 constexpr std::int64_t checkpoint_grid = 1200;
 
-// The tiny hydrofrac case: 24 x 24 mm (255 particles), 10/5 MPa, R = 4e4 MPa/s, 3 ms of
+// The tiny hydrofrac case: 24 x 24 mm (255 particles), 10/5 MPa, R = 4e4 MPa/s, 4 ms of
 // injection with the edge criterion off, so that the fracture crosses the specimen and
 // the fluid reaches its sides before the run stops on injection.max_time_s; a scheduled
-// snapshot every 5000 injection steps. About 12700 steps, under a second: the confinement
-// ends at step 5500, cracks start near 6960 and the fluid is at the boundary near 8180.
+// snapshot every 5000 injection steps. About 11700 steps, under a second: the confinement
+// ends at step 5500, cracks start near 6450 and the fluid is at the boundary near 7290.
 const std::string hydrofrac_case = test::tiny_hydrofrac_specimen(24.0, 1) + R"([output]
 interval_steps = 100
 snapshot_interval_steps = 5000
@@ -72,7 +72,7 @@ stress_y_mpa = 5.0
 ramp_steps = 3000
 [injection]
 pressurizing_rate_mpa_s = 40000.0
-max_time_s = 0.003
+max_time_s = 0.004
 stop_at_edge = false
 stop_at_fluid_boundary = false
 stop_pressure_fraction = 0.01
@@ -562,10 +562,10 @@ TEST_F(HydrofracResume, SigkillAfterAPeriodicCheckpointInTheConfinementAndInTheI
 TEST_F(HydrofracResume, SigtermBeforeInitiationAndAfterTheFluidReachedTheBoundary) {
     // Between the injection's start and the first crack: the resumed run finds the
     // initiation and replays the before_initiation snapshot from its interval's start.
+    // The first periodic checkpoint after the injection's start.
     const std::int64_t before =
-        (ref_.step_of("injection_start_step") + ref_.step_of("crack_initiation_step")) / 2 /
-        checkpoint_grid * checkpoint_grid;
-    ASSERT_GT(before, ref_.step_of("injection_start_step"));
+        (ref_.step_of("injection_start_step") / checkpoint_grid + 1) * checkpoint_grid;
+    ASSERT_LT(before, ref_.step_of("crack_initiation_step"));
     const HydrofracPlace early = interrupt(at_checkpoint("sigterm-injection", SIGTERM, before));
     EXPECT_EQ(early.phase, HydrofracPhase::injection) << early.text();
     // After the fluid reached a side (its crack apertures taken then).
@@ -746,7 +746,7 @@ TEST_F(HydrofracResume, ResumingTheFinishedRunReproducesItsResults) {
 // last interval's end to the reference's results, as if it had never stopped.
 TEST_F(HydrofracResume, AFinishedRunResumedWithALaterStopContinuesToTheLaterResults) {
     std::string text = hydrofrac_case;
-    const std::string from = "max_time_s = 0.003\n";
+    const std::string from = "max_time_s = 0.004\n";
     text.replace(text.find(from), from.size(), "max_time_s = 0.002\n");
     const fs::path earlier_case = ref_.dir / "earlier-stop.toml";
     write(earlier_case, text);

@@ -25,6 +25,7 @@
 #include <complex>
 #include <cstdio>
 #include <gtest/gtest.h>
+#include <stdexcept>
 #include <vector>
 
 using namespace hfdem;
@@ -700,6 +701,31 @@ TEST(TimeStepSpectral, ClustersAreStableAtTheEstimate) {
     check_spectral_cluster("model A, small among large", model_a_small_among_large());
     check_spectral_cluster("model A, uniform 0.5-2.5 mm", model_a_uniform());
     check_spectral_cluster("model B, uniform 0.5-1.0 mm", model_b_uniform());
+}
+
+// The default estimate ("auto") is the spectral one where the damping keeps the springs'
+// limit (the pairwise-implicit dashpots in the symmetric sweep) and the row sums
+// wherever the dashpots' own limit or the forward sweep's growth could come first.
+TEST(TimeStepSpectral, AutomaticEstimateIsSpectralOnlyWhereTheDampingKeepsTheSpringsLimit) {
+    const SingleThread serial;
+    const auto estimate = [](DashpotScheme scheme, DashpotSweep sweep, TimeStepEstimate kind) {
+        Cluster c = make_cluster(model_b_uniform(), 1.0, 0.25e-3, scheme, kind, sweep);
+        return c.rest.stable_time_step();
+    };
+    const DashpotScheme pairwise = DashpotScheme::pairwise_implicit;
+    const double spectral = estimate(pairwise, DashpotSweep::symmetric, TimeStepEstimate::spectral);
+    const double row_sum = estimate(pairwise, DashpotSweep::symmetric, TimeStepEstimate::row_sum);
+    ASSERT_GT(spectral, 1.2 * row_sum); // the two differ, so the checks below can fail
+    EXPECT_EQ(estimate(pairwise, DashpotSweep::symmetric, TimeStepEstimate::automatic), spectral);
+    EXPECT_EQ(estimate(pairwise, DashpotSweep::forward, TimeStepEstimate::automatic),
+              estimate(pairwise, DashpotSweep::forward, TimeStepEstimate::row_sum));
+    for (DashpotScheme other : {DashpotScheme::semi_implicit, DashpotScheme::lagged})
+        EXPECT_EQ(estimate(other, DashpotSweep::symmetric, TimeStepEstimate::automatic),
+                  estimate(other, DashpotSweep::symmetric, TimeStepEstimate::row_sum));
+    EXPECT_EQ(MechanicsParameters{}.step_estimate, TimeStepEstimate::automatic);
+    // A library caller that asks for the spectral step with the forward sweep is refused.
+    EXPECT_THROW(estimate(pairwise, DashpotSweep::forward, TimeStepEstimate::spectral),
+                 std::invalid_argument);
 }
 
 namespace {
