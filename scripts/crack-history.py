@@ -5,7 +5,7 @@
 
 For each time since the start of injection (seconds; default: ten times spread over
 the shortest run's injection) prints, per run, the borehole pressure (the last
-timeseries.csv row at or before it), the cracks formed by then (tensile + shear, from
+timeseries.csv row at or before it; '-' where the folder has none), the cracks formed by then (tensile + shear, from
 cracks.csv, those before injection excluded) and the sum of their widths: the check
 that two runs which differ in a numerical choice (density scaling, the time step) grow
 the same fracture at the same time, not only reach the same end. A run still going (no
@@ -16,6 +16,7 @@ prints '-' for its cracks.
 import argparse
 import bisect
 import csv
+import json
 import pathlib
 import sys
 
@@ -30,13 +31,21 @@ class Run:
         self.name = name
         directory = pathlib.Path(directory)
         series = directory / "timeseries.csv"
-        if not series.is_file():
-            sys.exit(f"{series}: no such file (expected a hydrofrac run's output folder)")
-        rows = [r for r in read_rows(series) if float(r["time_since_injection_s"]) >= 0.0]
+        cracks = directory / "cracks.csv"
+        if not series.is_file() and not cracks.is_file():
+            sys.exit(f"{directory}: no timeseries.csv or cracks.csv (expected a hydrofrac "
+                     "run's output folder)")
+        rows = read_rows(series) if series.is_file() else []
+        rows = [r for r in rows if float(r["time_since_injection_s"]) >= 0.0]
         self.series_times = [float(r["time_since_injection_s"]) for r in rows]
         self.pressures = [float(r["borehole_pressure_mpa"]) for r in rows]
-        cracks = directory / "cracks.csv"
         self.cracks = None
+        self.simulated_end = None
+        summary = directory / "summary.json"
+        if summary.is_file():
+            s = json.loads(summary.read_text())
+            if s.get("simulated_time_s") is not None and s.get("injection_start_time_s") is not None:
+                self.simulated_end = s["simulated_time_s"] - s["injection_start_time_s"]
         if cracks.is_file():
             self.cracks = sorted(
                 (float(r["time_since_injection_s"]), r["mode"], float(r["length_mm"]))
@@ -45,9 +54,14 @@ class Run:
             )
 
     def end(self):
+        """The last time since injection the run's files cover."""
+        if self.simulated_end is not None:
+            return self.simulated_end
         return self.series_times[-1] if self.series_times else 0.0
 
     def pressure_at(self, t):
+        if not self.series_times:  # timeseries.csv not kept (a committed copy over 1 MB)
+            return None
         k = bisect.bisect_right(self.series_times, t) - 1
         return self.pressures[k] if k >= 0 else None
 
