@@ -342,11 +342,10 @@ TEST(ReferenceCases, TwelveCasesDifferOnlyInModelPackingAndFluid) {
                 EXPECT_DOUBLE_EQ(c.fluid.fluid.bulk_modulus, 2e9) << name;
                 EXPECT_DOUBLE_EQ(c.confinement.stress_x, 10e6) << name;
                 EXPECT_DOUBLE_EQ(c.confinement.stress_y, 5e6) << name;
-                EXPECT_DOUBLE_EQ(c.time.density_scaling, 1.0) << name;
-                // The same rate for all 12: the default.
-                EXPECT_DOUBLE_EQ(c.injection.pressurizing_rate,
-                                 hfdem::InjectionConfig{}.pressurizing_rate)
-                    << name;
+                // The same rate for all 12, the source's (docs/hydrofrac.md), with the
+                // density scaling the sensitivity study validated at it.
+                EXPECT_DOUBLE_EQ(c.time.density_scaling, 100.0) << name;
+                EXPECT_DOUBLE_EQ(c.injection.pressurizing_rate, 100e6) << name;
             }
     EXPECT_EQ(count, 12);
     EXPECT_EQ(seeds_a.size(), 3u);
