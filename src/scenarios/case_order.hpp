@@ -19,7 +19,7 @@ struct CaseCostEstimate {
     double particles = 0.0;
     // The fluid's viscosity, Pa s: a more viscous fluid enters the rock more slowly, so
     // the injection lasts longer to the run's end (the reference run A1-high took 3 x the
-    // wall time of A1-low, results/reference).
+    // wall time of A1-low, results/reference-R1000).
     double viscosity_pa_s = 0.0;
 };
 
