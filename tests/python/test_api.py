@@ -41,11 +41,11 @@ class CaseAsData(unittest.TestCase):
         self.assertEqual(case["injection.stop_at_fluid_boundary"], True)
         self.assertEqual(case["fluid.scheme"], "implicit")
         self.assertIn("rock.young_modulus_gpa", case.keys())
-        slower = case.with_overrides({"injection.pressurizing_rate_mpa_s": 100,
+        slower = case.with_overrides({"injection.pressurizing_rate_mpa_s": 10,
                                       "fluid.scheme": "explicit"})
-        self.assertEqual(slower["injection.pressurizing_rate_mpa_s"], 100.0)
+        self.assertEqual(slower["injection.pressurizing_rate_mpa_s"], 10.0)
         self.assertEqual(slower["fluid.scheme"], "explicit")
-        self.assertEqual(case["injection.pressurizing_rate_mpa_s"], 1000.0)  # unchanged
+        self.assertEqual(case["injection.pressurizing_rate_mpa_s"], 100.0)  # unchanged
         self.assertNotEqual(slower.fingerprint, case.fingerprint)
         # The stop criteria are not part of the fingerprint (docs/long-runs.md).
         self.assertEqual(case.with_overrides({"injection.max_time_s": 1.0}).fingerprint,
