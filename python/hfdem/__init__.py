@@ -2,9 +2,9 @@
 
     import hfdem
     case = hfdem.load_case("examples/reference/A1-low.toml",
-                           overrides={"injection.pressurizing_rate_mpa_s": 100})
+                           overrides={"injection.pressurizing_rate_mpa_s": 1000})
     case["fluid.viscosity_pa_s"]                      # 0.0001
-    result = hfdem.run(case, "out/A1-low-R100", threads=2)
+    result = hfdem.run(case, "out/A1-low-R1000", threads=2)
     result.summary["crack_initiation_pressure_mpa"]
     result.timeseries["borehole_pressure_mpa"]       # a NumPy column
     table = hfdem.sweep(case, {"fluid.viscosity_pa_s": [1e-4, 0.1]}, out="out/study", jobs=2)
