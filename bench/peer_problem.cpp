@@ -24,6 +24,15 @@
 // with Y from the fastest of the R runs. Only the stepping loop is timed: the packing,
 // the bonding and the first neighbour build (done by the stable time step estimate)
 // are set-up.
+//
+// Every code runs the same step DT: the automatic step of the semi-implicit dashpots,
+// whose translational dashpots are explicit as the peers' are (LAMMPS's gran/hooke
+// dashpots, ESyS's and YADE's viscous damping). hfdem's own default step, the springs'
+// spectral limit that its pairwise-implicit dashpots allow (docs/damping-and-time-
+// step.md), is about 4 times longer, and LAMMPS blows up at it (atoms lost within 1,500
+// steps); the comparison is of the cost of a step, which does not depend on DT while no
+// neighbour list is rebuilt. hfdem steps with its default scheme (or --dashpots) at DT
+// and reports its own automatic step as "own_time_step".
 #include "core/random.hpp"
 #include "io/case_config.hpp"
 #include "model_b_specimen.hpp"
@@ -97,7 +106,8 @@ CaseConfig model_b() {
     return config;
 }
 
-void write_problem(const std::string& path, const CaseConfig& config, const Simulation& sim) {
+void write_problem(const std::string& path, const CaseConfig& config, const Simulation& sim,
+                   double time_step) {
     std::FILE* f = std::fopen(path.c_str(), "w");
     if (!f) {
         std::cerr << "peer_problem: cannot write " << path << "\n";
@@ -118,7 +128,7 @@ void write_problem(const std::string& path, const CaseConfig& config, const Simu
     std::fprintf(f, "stiffness_ratio %.17g\n", config.rock.stiffness_ratio);
     std::fprintf(f, "friction %.17g\n", config.rock.friction);
     std::fprintf(f, "damping_beta %.17g\n", config.damping.beta);
-    std::fprintf(f, "time_step %.17g\n", sim.time_step());
+    std::fprintf(f, "time_step %.17g\n", time_step);
     std::fprintf(f, "contact_normal_stiffness %.17g\n", kn_sum / count);
     std::fprintf(f, "contact_shear_stiffness %.17g\n", ks_sum / count);
     std::fprintf(f, "particles %zu\n", p.size());
@@ -145,6 +155,15 @@ Specimen make_problem(const CaseConfig& config, double speed_limit) {
     return specimen;
 }
 
+// The step every code runs (see the header): the automatic step of the same specimen
+// with the semi-implicit dashpots.
+double common_time_step(const CaseConfig& config) {
+    CaseConfig explicit_dashpots = config;
+    explicit_dashpots.damping.scheme = DashpotScheme::semi_implicit;
+    explicit_dashpots.time.step_estimate = TimeStepEstimate::automatic;
+    return build_specimen(explicit_dashpots, {false, false, false, false}).simulation->time_step();
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -154,20 +173,22 @@ int main(int argc, char** argv) {
     if (options.dashpots != nullptr)
         config.damping = bench::damping_argument(options.dashpots);
 
+    const double time_step = common_time_step(config);
     std::vector<double> seconds;
     std::size_t particles = 0, bonds = 0;
-    double time_step = 0.0;
+    double own_time_step = 0.0;
     bool intact = true;
     for (int r = 0; r < options.repeats; ++r) {
         Specimen specimen = make_problem(config, options.speed);
         Simulation& sim = *specimen.simulation;
+        own_time_step = sim.time_step();
+        sim.set_time_step(time_step);
         if (r == 0 && !options.write_path.empty())
-            write_problem(options.write_path, config, sim);
+            write_problem(options.write_path, config, sim, time_step);
         if (!options.run)
             return 0;
         particles = sim.particles().size();
         bonds = sim.bonds().size();
-        time_step = sim.time_step();
         const auto start = std::chrono::steady_clock::now();
         sim.run(options.steps);
         seconds.push_back(
@@ -183,6 +204,7 @@ int main(int argc, char** argv) {
     line["steps"] = options.steps;
     line["bonds"] = bonds;
     line["time_step"] = time_step;
+    line["own_time_step"] = own_time_step;
     line["seconds"] = seconds;
     line["particle_steps_per_s"] =
         static_cast<double>(particles) * static_cast<double>(options.steps) / best;
