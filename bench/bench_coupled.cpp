@@ -5,8 +5,10 @@
 //
 // Set-up per model (once, one thread; the open crack is made, not grown: growing it by
 // injection takes far longer than a benchmark's set-up, see prepare()):
-//   1. the specimen in four walls, servo-confined for `confinement_steps` (10 MPa on x,
-//      5 MPa on y; not run to convergence: the walls end within a few % of the targets);
+//   1. the specimen in four walls, confined as a hydrofrac case is (10 MPa on x, 5 MPa
+//      on y: the scenario's confinement phase, its ramp and its equilibrium checks, at
+//      the defaults of [confinement]; a fixed count of servo steps overshot the targets
+//      ten-fold at the spectral step);
 //   2. every bond crossing the line y = centre with its midpoint within
 //      `crack_half_length` of the centre broken (a frictional contact from then on);
 //   3. the fluid on (w0 of the model, mu = 1e-4 Pa s, K_f = 2 GPa, sides drained at
@@ -45,6 +47,7 @@
 //   default 1)
 #include "io/case_config.hpp"
 #include "model_b_specimen.hpp"
+#include "scenarios/confinement.hpp"
 #include "scenarios/specimen_setup.hpp"
 
 #include <algorithm>
@@ -77,7 +80,6 @@ double median(std::vector<double> values) {
 }
 
 // The set-up of the benchmark (see the header comment).
-constexpr std::int64_t confinement_steps = 3000;
 constexpr double confinement_x = 10e6;     // Pa, left and right walls
 constexpr double confinement_y = 5e6;      // Pa, bottom and top walls
 constexpr double crack_half_length = 0.06; // m from the hole's centre, both wings
@@ -118,6 +120,8 @@ CaseConfig model_config(const Model& m) {
     config.fluid.fluid.viscosity = 1e-4;
     config.fluid.fluid.bulk_modulus = 2e9; // the sides stay drained at 0 Pa (the default)
     config.damping = dashpots;
+    config.confinement.stress_x = confinement_x;
+    config.confinement.stress_y = confinement_y;
     return config;
 }
 
@@ -175,13 +179,7 @@ Prepared prepare(const Model& m) {
     out.fluid = fluid_parameters(out.config);
     Specimen specimen = build_specimen(out.config, {true, true, true, true});
     Simulation& sim = *specimen.simulation;
-    for (WallSide side : all_wall_sides) {
-        Wall& wall = sim.walls()[side];
-        wall.control = WallControl::servo;
-        wall.target_stress =
-            side == WallSide::left || side == WallSide::right ? confinement_x : confinement_y;
-    }
-    sim.run(confinement_steps);
+    const ConfinementOutcome confined = confine_specimen(sim, out.config.confinement);
     const double confined_s = seconds_since(start);
 
     // The crack: bonds whose ends lie on both sides of y = centre (a centre on the line
@@ -280,7 +278,8 @@ Prepared prepare(const Model& m) {
     line["particles"] = sim.particles().size();
     line["bonds"] = sim.bonds().size();
     line["time_step_s"] = sim.time_step();
-    line["confinement_steps"] = confinement_steps;
+    line["confinement_steps"] = confined.steps;
+    line["confinement_converged"] = confined.converged;
     line["wall_stress_x_pa"] = sim.wall_stress(WallSide::right);
     line["wall_stress_y_pa"] = sim.wall_stress(WallSide::top);
     line["crack_bonds_broken"] = broken;
