@@ -29,10 +29,10 @@
 // whose translational dashpots are explicit as the peers' are (LAMMPS's gran/hooke
 // dashpots, ESyS's and YADE's viscous damping). hfdem's own default step, the springs'
 // spectral limit that its pairwise-implicit dashpots allow (docs/damping-and-time-
-// step.md), is about 4 times longer, and LAMMPS blows up at it (atoms lost within 1,500
-// steps); the comparison is of the cost of a step, which does not depend on DT while no
-// neighbour list is rebuilt. hfdem steps with its default scheme (or --dashpots) at DT
-// and reports its own automatic step as "own_time_step".
+// step.md), is about 6 times longer on this problem, and LAMMPS blows up at it (atoms
+// lost within 1,500 steps); the comparison is of the cost of a step, which does not depend on DT
+// while no neighbour list is rebuilt. hfdem steps with its default scheme (or --dashpots) at DT and
+// reports its own automatic step as "own_time_step".
 #include "core/random.hpp"
 #include "io/case_config.hpp"
 #include "model_b_specimen.hpp"
